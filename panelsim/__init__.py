@@ -1,0 +1,15 @@
+"""panelsim: unsteady 2-D boundary-element method for self-propelled pitching swimmers."""
+from importlib.metadata import PackageNotFoundError, version as _version
+
+try:
+    __version__ = _version("panelsim")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0+unknown"
+
+from .errors import NotConvergedError, ParameterError, SolverDivergenceError
+from .params import Numerics, PrescribedCase, SwimmerCase
+
+__all__ = [
+    "__version__", "ParameterError", "SolverDivergenceError", "NotConvergedError",
+    "Numerics", "PrescribedCase", "SwimmerCase",
+]
