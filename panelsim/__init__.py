@@ -13,3 +13,10 @@ __all__ = [
     "__version__", "ParameterError", "SolverDivergenceError", "NotConvergedError",
     "Numerics", "PrescribedCase", "SwimmerCase",
 ]
+
+from .prescribed import simulate_prescribed, steady_solve  # noqa: E402
+
+__all__ += ["simulate_prescribed", "steady_solve"]
+from .swimmer import simulate  # noqa: E402
+
+__all__ += ["simulate"]

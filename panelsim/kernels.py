@@ -228,3 +228,74 @@ def source_panels_potential(tx, tz, nx, nz, sigma):
             s += sigma[j] * source_panel_potential(tx[i], tz[i], nx[j], nz[j], nx[j + 1], nz[j + 1])
         out[i] = s
     return out
+
+
+# 3-point Gauss-Legendre nodes/weights on [0, 1]
+_GL3_S = np.array([0.5 - 0.5 * math.sqrt(0.6), 0.5, 0.5 + 0.5 * math.sqrt(0.6)])
+_GL3_W = np.array([5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0])
+
+
+@njit(cache=True, parallel=True)
+def body_induced_velocity(tx, tz, nx, nz, sigma, mu, mu_te, delta, near_factor,
+                          out_u, out_w):
+    """Add the velocity induced by the body and its trailing-edge panel at targets (rollup).
+
+    Body sources: exact panel formula within ``near_factor`` panel lengths of the panel midpoint,
+    3-point Gauss quadrature of point sources beyond (relative error ~ (L/2r)^6). Body doublets and
+    the TE panel are vortex pairs with Krasny's kernel (seed): node j of the body carries
+    mu_j - mu_{j-1}; the TE node's total (mu_0 - mu_{N-1} + mu_te) vanishes by the Kutta
+    condition; the TE-panel tip's vortex is handled with the wake (WakeState.tip_circulation).
+
+    Parameters
+    ----------
+    tx, tz : (M,) targets; nx, nz : (N+1,) body nodes; sigma, mu : (N,) strengths.
+    mu_te : TE-panel strength (its +mu_te vortex sits on the TE node).
+    """
+    M = tx.shape[0]
+    N = sigma.shape[0]
+    d2 = delta * delta
+    te_gamma = mu[0] - mu[N - 1] + mu_te
+    for i in prange(M):
+        px = tx[i]
+        pz = tz[i]
+        u = 0.0
+        w = 0.0
+        for j in range(N):
+            x1 = nx[j]
+            z1 = nz[j]
+            x2 = nx[j + 1]
+            z2 = nz[j + 1]
+            mxj = 0.5 * (x1 + x2)
+            mzj = 0.5 * (z1 + z2)
+            L2 = (x2 - x1) ** 2 + (z2 - z1) ** 2
+            r2m = (px - mxj) ** 2 + (pz - mzj) ** 2
+            if r2m < near_factor * near_factor * L2:
+                du, dw = source_panel_velocity(px, pz, x1, z1, x2, z2)
+                u += sigma[j] * du
+                w += sigma[j] * dw
+            else:
+                L = math.sqrt(L2)
+                for q in range(3):
+                    sx = x1 + _GL3_S[q] * (x2 - x1)
+                    sz = z1 + _GL3_S[q] * (z2 - z1)
+                    dx = px - sx
+                    dz = pz - sz
+                    c = sigma[j] * L * _GL3_W[q] / (TWO_PI * (dx * dx + dz * dz))
+                    u += c * dx
+                    w += c * dz
+        # body doublet vortices at interior nodes, and the TE node remainder (zero with Kutta)
+        for j in range(N + 1):
+            if j == 0:
+                g = te_gamma
+            elif j == N:
+                continue
+            else:
+                g = mu[j] - mu[j - 1]
+            dx = px - nx[j]
+            dz = pz - nz[j]
+            r2 = dx * dx + dz * dz + d2
+            c = g / (TWO_PI * r2)
+            u -= c * dz
+            w += c * dx
+        out_u[i] += u
+        out_w[i] += w

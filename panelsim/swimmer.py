@@ -1,0 +1,218 @@
+"""The self-propelled swimmer: loose 1-DOF coupling of a virtual body (mass m, drag law) to the
+pitching teardrop (seed "Problem Formulation", "Numerical Methods", "Output Parameters").
+
+U^{n+1} = U^n + (F_x,net^n / m) dt (forward Euler), x^{n+1} = x^n - (U^{n+1} + U^n) dt / 2
+(trapezoid; the body swims toward -x), F_x,net = thrust - D(U^n) with D = rho C_D S_w U^2 / 2.
+Steady state: the cycle-averaged C_T,net = (T - D)/(rho S_p U^2) satisfies |C_T,net| < tolerance;
+means are then taken over that cycle.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import sys
+import time
+
+import numpy as np
+
+from .errors import SolverDivergenceError
+from .forces import drag_law
+from .geometry import teardrop
+from .io import build_dataset
+from .kinematics import PitchKinematics
+from .metrics import cumulative_trapezoid
+from .params import SwimmerCase
+from .simulation import Simulation
+
+log = logging.getLogger("panelsim")
+
+
+def scaling_initial_speed(case: SwimmerCase) -> float:
+    """Estimate of the steady mean speed from Garrick's linear theory (seed eq. U_scale with
+    C_T^cont = (pi^3/8)(3/4 - w(k)), the linear-theory thrust for pitching about the LE, NOTES.md),
+    solved self-consistently for U (k = f c / U). Used only as a starting speed: the run still
+    converges to the seed's criterion, so the result does not depend on it (tested)."""
+    from scipy.optimize import brentq
+
+    from .theory import garrick_pitch_le_thrust
+
+    A = case.A_star * case.chord
+
+    def residual(U):
+        ct = max(float(garrick_pitch_le_thrust(case.f * case.chord / U)), 1e-6)
+        return U - case.f * A * math.sqrt(2.0 * case.DC * ct / case.Li)
+
+    hi = case.f * A * math.sqrt(2.0 * case.DC * 3.0 / case.Li) + 1e-3
+    return float(brentq(residual, 1e-4, hi))
+
+
+class _Series:
+    """Growing per-step records (amortised O(1) append)."""
+
+    NAMES = ("time", "theta", "U", "x_le", "thrust", "drag", "power", "lift")
+
+    def __init__(self, capacity):
+        self.n = 0
+        self.data = {k: np.empty(capacity) for k in self.NAMES}
+
+    def append(self, **values):
+        if self.n == self.data["time"].shape[0]:
+            for k, v in self.data.items():
+                self.data[k] = np.concatenate([v, np.empty_like(v)])
+        for k, v in values.items():
+            self.data[k][self.n] = v
+        self.n += 1
+
+    def view(self):
+        return {k: v[: self.n] for k, v in self.data.items()}
+
+
+def _cycle_means(series, t0, t1, names):
+    """Exact means over [t0, t1] of the piecewise-linear records (fractional steps at the ends)."""
+    t = series["time"]
+    i0 = max(int(np.searchsorted(t, t0)) - 1, 0)
+    i1 = int(np.searchsorted(t, t1)) + 1
+    tt = t[i0:i1]
+    out = {}
+    for name in names:
+        y = series[name][i0:i1]
+        cum = cumulative_trapezoid(tt, y)
+        out[name] = float((np.interp(t1, tt, cum) - np.interp(t0, tt, cum)) / (t1 - t0))
+    return out
+
+
+def simulate(case: SwimmerCase, progress=False, snapshot_times=None):
+    """Run the self-propelled swimmer to steady state (or its cycle limit).
+
+    Parameters
+    ----------
+    case : SwimmerCase
+    progress : bool or callable
+        True prints one line per cycle to stderr (cycle, U_cycle, C_T,net); a callable is called
+        with (cycle, U_cycle, C_T_net).
+    snapshot_times : sequence of float, optional
+        Times (s) at which to store wake snapshots (wake_x, wake_z, wake_gamma).
+
+    Returns
+    -------
+    xarray.Dataset in the per-case format (see panelsim.io.VARIABLES).
+    """
+    wall0 = time.perf_counter()
+    section = teardrop(case.N, case.chord, case.thickness, case.collocation_inset)
+    kin = PitchKinematics(case.A_star, case.f, case.DC, case.envelope_m)
+    dt = kin.T_burst / case.N_step
+    sim = Simulation(section, case.numerics(), case.rho, dt)
+    m = case.mass()
+    S_p = case.chord            # planform area per unit span
+    S_w = case.S_wp * S_p
+    T_cycle = kin.T_cycle
+    u0 = scaling_initial_speed(case) if case.u0 == "scaling" else float(case.u0)
+    steps_per_cycle = T_cycle / dt
+    series = _Series(int(steps_per_cycle * min(case.max_cycles, 50)) + 16)
+    snapshots = []
+    pending_snaps = sorted(snapshot_times or [])
+
+    U, x_le = u0, 0.0
+    cycles = []   # per cycle: dict of means + C_T_net
+    converged = False
+    n = 0
+    next_cycle_end = T_cycle
+    while True:
+        t = n * dt
+        th, thd, _ = kin(t)
+        out = sim.solve(x_le, float(th), float(thd), U)
+        thrust = -out.loads.fx
+        drag = drag_law(case.rho, case.C_D, S_w, U)
+        series.append(time=t, theta=float(th), U=U, x_le=x_le, thrust=thrust, drag=drag,
+                      power=out.loads.power, lift=out.loads.fz)
+        if pending_snaps and t >= pending_snaps[0] - 0.5 * dt:
+            pending_snaps.pop(0)
+            w = sim.wake
+            snapshots.append((t, x_le, float(th), w.x[: w.n].copy(), w.z[: w.n].copy(),
+                              w.gamma[: w.n].copy()))
+        # loose coupling (Borazjani et al. 2009 as in the seed)
+        U_next = U + (thrust - drag) / m * dt
+        x_le -= 0.5 * (U_next + U) * dt
+        if not (math.isfinite(U_next) and math.isfinite(thrust)):
+            raise SolverDivergenceError(f"non-finite speed or thrust at t={t:.4f} s (step {n})")
+        if U_next <= 0.0 or U_next > 100.0 * max(u0, case.f * case.chord):
+            raise SolverDivergenceError(
+                f"swimming speed diverged: U={U_next:.4g} m/s at t={t:.4f} s (step {n})")
+        sim.advance_wake()
+        U = U_next
+        n += 1
+        if t + 1e-9 * dt >= next_cycle_end:
+            rec = series.view()
+            means = _cycle_means(rec, next_cycle_end - T_cycle, next_cycle_end,
+                                 ("U", "thrust", "drag", "power", "lift"))
+            rec_tu = {"time": rec["time"], "TU": rec["thrust"] * rec["U"]}
+            means["TU"] = _cycle_means(rec_tu, next_cycle_end - T_cycle, next_cycle_end,
+                                       ("TU",))["TU"]
+            ctnet = (means["thrust"] - means["drag"]) / (case.rho * S_p * means["U"] ** 2)
+            means["C_T_net"] = ctnet
+            cycles.append(means)
+            j = len(cycles)
+            if progress is True:
+                print(f"cycle {j:4d}  U={means['U']:.6f} m/s  C_T,net={ctnet:+.3e}",
+                      file=sys.stderr, flush=True)
+            elif callable(progress):
+                progress(j, means["U"], ctnet)
+            log.debug("cycle %d U=%.6f C_T_net=%.3e", j, means["U"], ctnet)
+            next_cycle_end += T_cycle
+            if abs(ctnet) < case.tolerance:
+                converged = True
+                break
+            if j >= case.max_cycles:
+                break
+    return _swimmer_dataset(case, series.view(), cycles, converged, u0, m,
+                            time.perf_counter() - wall0, snapshots, sim)
+
+
+def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, sim):
+    last = cycles[-1]
+    A = case.A_star * case.chord
+    S_p = case.chord
+    q = case.rho * S_p * case.f ** 2 * A ** 2
+    Um = last["U"]
+    C_T = last["thrust"] / q
+    C_P = last["power"] / (q * Um)
+    scalars = {
+        "U_mean": Um, "St": case.f * A / Um, "k": case.f * case.chord / Um,
+        "C_T": C_T, "C_P": C_P, "C_T_burst": C_T / case.DC, "C_P_burst": C_P / case.DC,
+        "eta": last["TU"] / last["power"], "CoT": last["power"] / (m * Um),
+        "C_T_net": last["C_T_net"], "converged": int(converged), "n_cycles": len(cycles),
+        "status_code": 0 if converged else 1,
+        "thrust_mean": last["thrust"], "power_mean": last["power"], "drag_mean": last["drag"],
+        "lift_mean": last["lift"],
+    }
+    inputs = case.as_dict()
+    inputs["u0_used"] = u0
+    series = {"time": rec,
+              "cycle": {"cycle": np.arange(len(cycles)),
+                        "U_cycle": np.array([c["U"] for c in cycles]),
+                        "C_T_net_cycle": np.array([c["C_T_net"] for c in cycles])}}
+    ds = build_dataset("swimmer", inputs, series, scalars, wall_time=wall_time)
+    ds.attrs["n_steps"] = int(rec["time"].shape[0])
+    ds.attrs["wake_nodes_pushed_out_of_body"] = int(sim.pushed_out)
+    ds.attrs["status"] = "converged" if converged else "not converged: cycle limit reached"
+    if snapshots:
+        ds = add_snapshots(ds, snapshots)
+    return ds
+
+
+def add_snapshots(ds, snapshots):
+    """Store wake snapshots on (snapshot, wake_node) dims, NaN-padded to the longest."""
+    from .io import annotate
+
+    n_max = max(len(s[3]) for s in snapshots)
+    shape = (len(snapshots), n_max)
+    wx, wz, wg = np.full(shape, np.nan), np.full(shape, np.nan), np.full(shape, np.nan)
+    for i, (_, _, _, x, z, g) in enumerate(snapshots):
+        wx[i, : len(x)], wz[i, : len(z)], wg[i, : len(g)] = x, z, g
+    ds = ds.assign(
+        snapshot_time=("snapshot", np.array([s[0] for s in snapshots])),
+        snapshot_x_le=("snapshot", np.array([s[1] for s in snapshots])),
+        snapshot_theta=("snapshot", np.array([s[2] for s in snapshots])),
+        wake_x=(("snapshot", "wake_node"), wx), wake_z=(("snapshot", "wake_node"), wz),
+        wake_gamma=(("snapshot", "wake_node"), wg))
+    return annotate(ds)
