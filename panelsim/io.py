@@ -60,6 +60,13 @@ VARIABLES = {
     "snapshot_time": ("s", "time of a wake snapshot", ""),
     "snapshot_x_le": ("m", "leading-edge x at a wake snapshot", ""),
     "snapshot_theta": ("rad", "pitch angle at a wake snapshot", ""),
+    "snapshot_mu": ("m2 s-1", "body doublet strengths at a wake snapshot", ""),
+    "snapshot_sigma": ("m s-1", "body source strengths at a wake snapshot", ""),
+    "snapshot_mu_te": ("m2 s-1", "trailing-edge wake panel strength at a snapshot", ""),
+    "snapshot_tip_x": ("m", "trailing-edge wake panel tip x at a snapshot", ""),
+    "snapshot_tip_z": ("m", "trailing-edge wake panel tip z at a snapshot", ""),
+    "snapshot_U": ("m s-1", "swimming speed at a snapshot", ""),
+    "snapshot_theta_dot": ("rad s-1", "pitch rate at a snapshot", ""),
     "wall_time": ("s", "wall-clock time of the run", ""),
 }
 

@@ -81,7 +81,7 @@ def _cycle_means(series, t0, t1, names):
     return out
 
 
-def simulate(case: SwimmerCase, progress=False, snapshot_times=None):
+def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
     """Run the self-propelled swimmer to steady state (or its cycle limit).
 
     Parameters
@@ -90,8 +90,10 @@ def simulate(case: SwimmerCase, progress=False, snapshot_times=None):
     progress : bool or callable
         True prints one line per cycle to stderr (cycle, U_cycle, C_T,net); a callable is called
         with (cycle, U_cycle, C_T_net).
-    snapshot_times : sequence of float, optional
-        Times (s) at which to store wake snapshots (wake_x, wake_z, wake_gamma).
+    snapshot_cycle_fractions : sequence of float in (0, 1], optional
+        After the final (steady) cycle one more cycle is run and the wake and body state are
+        stored at these fractions t/T_cycle of it (wake_x, wake_z, wake_gamma, snapshot_mu, ...),
+        for flow-field visualisation (panelsim.flowfield). The reported means are unaffected.
 
     Returns
     -------
@@ -110,7 +112,14 @@ def simulate(case: SwimmerCase, progress=False, snapshot_times=None):
     steps_per_cycle = T_cycle / dt
     series = _Series(int(steps_per_cycle * min(case.max_cycles, 50)) + 16)
     snapshots = []
-    pending_snaps = sorted(snapshot_times or [])
+    pending_snaps = []     # absolute times, filled once the final cycle is known
+    want_snaps = sorted(snapshot_cycle_fractions or [])
+    for fr in want_snaps:
+        if not 0.0 < fr <= 1.0:
+            from .errors import ParameterError
+
+            raise ParameterError("snapshot_cycle_fractions", fr, "(0, 1]")
+    stop_time = None
 
     U, x_le = u0, 0.0
     cycles = []   # per cycle: dict of means + C_T_net
@@ -125,11 +134,14 @@ def simulate(case: SwimmerCase, progress=False, snapshot_times=None):
         drag = drag_law(case.rho, case.C_D, S_w, U)
         series.append(time=t, theta=float(th), U=U, x_le=x_le, thrust=thrust, drag=drag,
                       power=out.loads.power, lift=out.loads.fz)
-        if pending_snaps and t >= pending_snaps[0] - 0.5 * dt:
+        while pending_snaps and t >= pending_snaps[0] - 0.5 * dt:
             pending_snaps.pop(0)
             w = sim.wake
             snapshots.append((t, x_le, float(th), w.x[: w.n].copy(), w.z[: w.n].copy(),
-                              w.gamma[: w.n].copy()))
+                              w.gamma[: w.n].copy(), out.mu.copy(), out.sigma.copy(),
+                              out.mu_te, out.tip_x, out.tip_z, U, float(thd)))
+        if stop_time is not None and t >= stop_time - 0.5 * dt:
+            break
         # loose coupling (Borazjani et al. 2009 as in the seed)
         U_next = U + (thrust - drag) / m * dt
         x_le -= 0.5 * (U_next + U) * dt
@@ -141,7 +153,7 @@ def simulate(case: SwimmerCase, progress=False, snapshot_times=None):
         sim.advance_wake()
         U = U_next
         n += 1
-        if t + 1e-9 * dt >= next_cycle_end:
+        if stop_time is None and t + 1e-9 * dt >= next_cycle_end:
             rec = series.view()
             means = _cycle_means(rec, next_cycle_end - T_cycle, next_cycle_end,
                                  ("U", "thrust", "drag", "power", "lift"))
@@ -159,11 +171,14 @@ def simulate(case: SwimmerCase, progress=False, snapshot_times=None):
                 progress(j, means["U"], ctnet)
             log.debug("cycle %d U=%.6f C_T_net=%.3e", j, means["U"], ctnet)
             next_cycle_end += T_cycle
-            if abs(ctnet) < case.tolerance:
-                converged = True
+            done = abs(ctnet) < case.tolerance or j >= case.max_cycles
+            converged = abs(ctnet) < case.tolerance
+            if done and not want_snaps:
                 break
-            if j >= case.max_cycles:
-                break
+            if done:  # one more cycle for the snapshots
+                start = next_cycle_end - T_cycle
+                pending_snaps = [start + fr * T_cycle for fr in want_snaps]
+                stop_time = pending_snaps[-1]
     return _swimmer_dataset(case, series.view(), cycles, converged, u0, m,
                             time.perf_counter() - wall0, snapshots, sim)
 
@@ -207,12 +222,18 @@ def add_snapshots(ds, snapshots):
     n_max = max(len(s[3]) for s in snapshots)
     shape = (len(snapshots), n_max)
     wx, wz, wg = np.full(shape, np.nan), np.full(shape, np.nan), np.full(shape, np.nan)
-    for i, (_, _, _, x, z, g) in enumerate(snapshots):
+    for i, s in enumerate(snapshots):
+        x, z, g = s[3], s[4], s[5]
         wx[i, : len(x)], wz[i, : len(z)], wg[i, : len(g)] = x, z, g
+    col = lambda j: np.array([s[j] for s in snapshots])  # noqa: E731
     ds = ds.assign(
-        snapshot_time=("snapshot", np.array([s[0] for s in snapshots])),
-        snapshot_x_le=("snapshot", np.array([s[1] for s in snapshots])),
-        snapshot_theta=("snapshot", np.array([s[2] for s in snapshots])),
+        snapshot_time=("snapshot", col(0)), snapshot_x_le=("snapshot", col(1)),
+        snapshot_theta=("snapshot", col(2)),
         wake_x=(("snapshot", "wake_node"), wx), wake_z=(("snapshot", "wake_node"), wz),
-        wake_gamma=(("snapshot", "wake_node"), wg))
+        wake_gamma=(("snapshot", "wake_node"), wg),
+        snapshot_mu=(("snapshot", "panel"), np.stack([s[6] for s in snapshots])),
+        snapshot_sigma=(("snapshot", "panel"), np.stack([s[7] for s in snapshots])),
+        snapshot_mu_te=("snapshot", col(8)), snapshot_tip_x=("snapshot", col(9)),
+        snapshot_tip_z=("snapshot", col(10)), snapshot_U=("snapshot", col(11)),
+        snapshot_theta_dot=("snapshot", col(12)))
     return annotate(ds)
