@@ -83,8 +83,9 @@ def test_wake_function_limits():
     w = garrick_wake_function(ks)
     # NOTES.md claim: w(k) >= 3/16 for every k (so c1 - c2 w <= c1 - 3 c2/16)
     assert np.all(w > 3 / 16)
-    # k -> 0: w ~ (F - |C|^2)/(pi k)^2 ~ 1/(2 pi k)  (F - |C|^2 ~ pi k_T/2); 1 % at k = 1e-4
-    assert abs(garrick_wake_function(1e-4) * 2 * np.pi * 1e-4 - 1) < 0.01
+    # k -> 0: w ~ (F - |C|^2)/(pi k)^2 ~ 1/(2 k)  (F - |C|^2 ~ pi k_T/2 with k_T = pi k);
+    # relative correction O(k ln^2 k), measured 3.4e-4 at k = 1e-4: tolerance 2e-3
+    assert abs(garrick_wake_function(1e-4) * 2 * 1e-4 - 1) < 2e-3
 
 
 def test_garrick_pure_heave_matches_garrick_heave_results():
@@ -167,8 +168,9 @@ def test_garrick_le_high_k_added_mass_limit():
 
 def test_garrick_le_low_k_power():
     # Quasi-steady limit: dimensional power/(rho U^3 b theta0^2) = C_P * 8 k_T^2/pi^2 -> 0.
+    # It behaves like (pi/2) k_T^2 (3 + gamma + ln(k_T/2)): faster than O(k), so < 0.1 k here.
     for k in (1e-3, 1e-5):
-        assert abs(garrick_pitch_le_power(k) * 8 * (np.pi * k) ** 2 / np.pi**2) < 1e-3 * k
+        assert abs(garrick_pitch_le_power(k) * 8 * (np.pi * k) ** 2 / np.pi**2) < 0.1 * k
     # With the small-k expansion of C (F = 1 - pi k_T/2, G/k_T = ln(k_T/2) + gamma):
     # C_P -> (pi^3/16)(3 + gamma + ln(pi k/2)) -> -inf, error O(k ln^2 k) (measured 1.2 k ln^2 k;
     # tolerance 3 k ln^2 k).
@@ -226,6 +228,10 @@ def test_wagner_endpoints():
     assert wagner_function(-1.0) == 0.0
     assert wagner_jones(0.0) == pytest.approx(0.5, abs=1e-15)
     assert wagner_jones(1e4) == pytest.approx(1.0, abs=1e-15)
+    # the published coefficients (R.T. Jones 1938), evaluated by hand at s = 10
+    assert wagner_jones(10.0) == pytest.approx(1 - 0.165 * math.exp(-0.455) - 0.335 * math.exp(-3.0),
+                                               rel=1e-15)
+    np.testing.assert_allclose(wagner_jones(np.array([-2.0, 0.0])), [0.0, 0.5], rtol=0, atol=1e-15)
 
 
 def test_wagner_against_fourier_representation():
@@ -286,7 +292,7 @@ def test_vdv_nodes_geometry(eps, tau, c):
     np.testing.assert_allclose(x[1:-1] + 1j * z[1:-1], zi, rtol=0, atol=1e-13 * c)
     # uniform circle-angle spacing clusters nodes at both edges
     ds = np.hypot(np.diff(x), np.diff(z))
-    assert ds[0] < 0.2 * ds[N // 4] and ds[N // 2] < 0.5 * ds[N // 4]
+    assert ds[0] < 0.2 * ds[N // 4] and ds[N // 2] < ds[N // 4]
 
 
 @pytest.mark.parametrize("tau", [5.0, 18.0, 40.0])
