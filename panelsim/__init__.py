@@ -6,6 +6,7 @@ try:
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0+unknown"
 
+from . import io  # noqa: F401  (panelsim.io.write_dataset etc.)
 from .errors import NotConvergedError, ParameterError, SolverDivergenceError
 from .params import Numerics, PrescribedCase, SwimmerCase
 

@@ -28,6 +28,8 @@ RANGES = {
     "u0": (0.0, math.inf, False, False, "initial swimming speed, m/s"),
     "n_cycles": (1, 100000, True, True, "number of cycles"),
     "max_cycles": (1, 100000, True, True, "cycle limit"),
+    "steady_cycles": (1, 100, True, True, "consecutive cycles that must meet the tolerance"),
+    "min_cycles": (1, 100000, True, True, "cycles before steady state may be declared"),
     "N_step": (8, 100000, True, True, "time steps per burst period"),
     "te_panel_factor": (0.0, 10.0, False, True, "trailing-edge panel length / (U dt)"),
     "collocation_inset": (0.0, 1.0, True, False, "collocation inset / local half-thickness"),
@@ -150,7 +152,9 @@ class SwimmerCase:
     rho: float = 1000.0
     envelope_m: float = 9.0
     u0: float | str = 0.1            # m/s, or "scaling" (Garrick-based estimate of the final speed)
-    tolerance: float = 1e-4          # steady state when |C_T,net| < tolerance (seed)
+    tolerance: float = 1e-4          # steady state when |C_T,net| < tolerance (seed) ...
+    steady_cycles: int = 2           # ... in this many consecutive cycles (means over them) ...
+    min_cycles: int = 3              # ... and not before this many cycles (start-up transient)
     max_cycles: int = 400
     N: int = 150
     N_step: int = 150
@@ -163,7 +167,7 @@ class SwimmerCase:
 
     def __post_init__(self):
         _check_all(self, ("Li", "A_star", "DC", "f", "m_star", "S_wp", "chord", "thickness", "rho",
-                          "envelope_m", "tolerance", "max_cycles"))
+                          "envelope_m", "tolerance", "max_cycles", "steady_cycles", "min_cycles"))
         if isinstance(self.u0, str):
             if self.u0 != "scaling":
                 raise ParameterError("u0", self.u0, "a speed in (0, inf) m/s or 'scaling'")

@@ -3,8 +3,10 @@ pitching teardrop (seed "Problem Formulation", "Numerical Methods", "Output Para
 
 U^{n+1} = U^n + (F_x,net^n / m) dt (forward Euler), x^{n+1} = x^n - (U^{n+1} + U^n) dt / 2
 (trapezoid; the body swims toward -x), F_x,net = thrust - D(U^n) with D = rho C_D S_w U^2 / 2.
-Steady state: the cycle-averaged C_T,net = (T - D)/(rho S_p U^2) satisfies |C_T,net| < tolerance;
-means are then taken over that cycle.
+Steady state: the cycle-averaged C_T,net = (T - D)/(rho S_p U^2) satisfies |C_T,net| < tolerance
+(seed) in ``steady_cycles`` consecutive cycles and not before ``min_cycles``: a single cycle can
+cross zero during the start-up transient (seen when starting above the final speed), which is not
+a steady state. Means are then taken over those cycles.
 """
 from __future__ import annotations
 
@@ -171,8 +173,9 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
                 progress(j, means["U"], ctnet)
             log.debug("cycle %d U=%.6f C_T_net=%.3e", j, means["U"], ctnet)
             next_cycle_end += T_cycle
-            done = abs(ctnet) < case.tolerance or j >= case.max_cycles
-            converged = abs(ctnet) < case.tolerance
+            recent = [abs(c["C_T_net"]) < case.tolerance for c in cycles[-case.steady_cycles:]]
+            converged = (j >= max(case.min_cycles, case.steady_cycles) and all(recent))
+            done = converged or j >= case.max_cycles
             if done and not want_snaps:
                 break
             if done:  # one more cycle for the snapshots
@@ -184,7 +187,9 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
 
 
 def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, sim):
-    last = cycles[-1]
+    window = cycles[-case.steady_cycles:] if converged else cycles[-1:]
+    last = {k: float(np.mean([c[k] for c in window])) for k in window[0]}
+    last["C_T_net"] = cycles[-1]["C_T_net"]
     A = case.A_star * case.chord
     S_p = case.chord
     q = case.rho * S_p * case.f ** 2 * A ** 2
