@@ -83,8 +83,10 @@ class Numerics:
     rollup: bool = True              # False: planar wake (nodes stay where shed)
     wake_method: str = "fast"        # "fast" (treecode + frozen far wake) or "direct"
     freeze_distance: float = 30.0    # far wake frozen beyond this many chords from the TE
-    tree_theta: float = 0.5          # treecode opening criterion (cluster radius / distance)
-    tree_order: int = 16             # multipole order
+    tree_theta: float = 0.6          # opening criterion (r_target + r_source) / distance
+    tree_order: int = 12             # multipole / local expansion terms
+    tree_near_cutoff: float = 12.0   # exact Krasny kernel within this many delta (wake targets)
+    tree_body_cutoff: float = 30.0   # ... for targets off the wake (body points)
 
     def __post_init__(self):
         check_panel_count(self.N)

@@ -28,7 +28,8 @@ def make_wake_influence(numerics: Numerics, chord: float):
         return DirectWakeInfluence(delta)
     from .fastwake import FastWake
 
-    return FastWake(delta, theta=numerics.tree_theta, order=numerics.tree_order)
+    return FastWake(delta, theta=numerics.tree_theta, order=numerics.tree_order,
+                    near_cutoff=numerics.tree_near_cutoff, body_cutoff=numerics.tree_body_cutoff)
 
 
 @dataclass
@@ -59,6 +60,12 @@ class Simulation:
         self.delta = numerics.delta * section.chord
         self.wake = WakeState()
         self.influence = make_wake_influence(numerics, section.chord)
+        if numerics.wake_method == "direct":
+            self._body_velocity = body_induced_velocity
+        else:  # multipole of the body for far wake targets (fastwake.py)
+            from .fastwake import body_induced_velocity_fast
+
+            self._body_velocity = body_induced_velocity_fast
         self.mu_history = []       # up to two previous body solutions
         self.last: StepOutput | None = None
         self.pushed_out = 0        # wake nodes moved out of the body (diagnostic)
@@ -86,17 +93,19 @@ class Simulation:
                                tip_x=tip_x, tip_z=tip_z, pressure=p)
         return self.last
 
-    def induced_velocity(self, tx, tz):
-        """Velocity (u, w) at targets induced by body, TE panel and wake at the last solve."""
+    def induced_velocity(self, tx, tz, ordered=False):
+        """Velocity (u, w) at targets induced by body, TE panel and wake at the last solve.
+
+        ``ordered=True`` tells the fast evaluator the targets follow the wake chain (faster)."""
         s = self.last
         u = np.zeros(tx.shape[0])
         w = np.zeros(tx.shape[0])
-        body_induced_velocity(tx, tz, s.pose.x, s.pose.z, s.sigma, s.mu, s.mu_te, self.delta,
-                              _SOURCE_NEAR_FACTOR, u, w)
+        self._body_velocity(tx, tz, s.pose.x, s.pose.z, s.sigma, s.mu, s.mu_te, self.delta,
+                            _SOURCE_NEAR_FACTOR, u, w)
         tip_gamma = np.array([self.wake.tip_circulation(s.mu_te)])
         blob_velocity(tx, tz, np.array([s.tip_x]), np.array([s.tip_z]), tip_gamma, 1, self.delta,
                       u, w)
-        self.influence.velocity(tx, tz, u, w)
+        self.influence.velocity(tx, tz, u, w, ordered=ordered)
         return u, w
 
     def advance_wake(self):
@@ -107,7 +116,7 @@ class Simulation:
             a = wake.n_frozen
             tx = np.concatenate([wake.x[a:wake.n], [tip_x]])
             tz = np.concatenate([wake.z[a:wake.n], [tip_z]])
-            u, w = self.induced_velocity(tx, tz)
+            u, w = self.induced_velocity(tx, tz, ordered=True)
             wake.x[a:wake.n] += u[:-1] * dt
             wake.z[a:wake.n] += w[:-1] * dt
             tip_x += u[-1] * dt

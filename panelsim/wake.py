@@ -87,7 +87,7 @@ class DirectWakeInfluence:
     def update(self, wake: WakeState):
         self.wake = wake
 
-    def velocity(self, tx, tz, out_u, out_w):
+    def velocity(self, tx, tz, out_u, out_w, ordered=False):
         w = self.wake
         blob_velocity(tx, tz, w.x, w.z, w.gamma, w.n, self.delta, out_u, out_w)
 
