@@ -123,7 +123,7 @@ def normalised_dataset(sweep, N=None, N_step=None, dc_tol=1e-9):
             j = g[np.argmin(cot_hat[g])]
             if cot_hat[j] < 1.0:
                 DC_opt[a, b], cot_min[a, b], eta_opt[a, b] = DC[inter_idx[j]], cot_hat[j], eta_hat[j]
-                opt_extra[a, b], opt_case[a, b] = extra[j], ids[inter_idx[j]]
+                opt_extra[a, b], opt_case[a, b] = extra[j], str(ids[inter_idx[j]])
             else:   # continuous swimming is the cheapest
                 DC_opt[a, b], cot_min[a, b], eta_opt[a, b] = 1.0, 1.0, 1.0
     saving = 1.0 - cot_min

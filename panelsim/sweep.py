@@ -49,7 +49,7 @@ DEFAULT_N_STEP = _FIELDS["N_step"].default
 #: parameters a sweep block may vary (lists of values)
 SWEEP_KEYS = ("Li", "A_star", "DC", "f", "N", "N_step")
 #: numerical settings of the config's ``numerics`` section, passed to every SwimmerCase
-NUMERICS_KEYS = ("N", "N_step", "tolerance", "max_cycles", "u0", "wake_method", "freeze_distance",
+NUMERICS_KEYS = ("N", "N_step", "tolerance", "max_cycles", "steady_cycles", "min_cycles", "u0", "wake_method", "freeze_distance",
                  "delta", "te_panel_factor", "collocation_inset", "rollup")
 
 # digits in the id: Li 3 decimals, f, DC, A* 2 decimals
@@ -325,7 +325,7 @@ def case_table(config: Mapping) -> dict[str, dict]:
 # gather
 # --------------------------------------------------------------------------------------------
 #: inputs kept as (case,) coordinates of the gathered dataset
-COORD_KEYS = ("Li", "A_star", "DC", "f", "N", "N_step", "m_star", "S_wp", "chord", "rho")
+COORD_KEYS = ("Li", "A_star", "DC", "f", "N", "N_step", "m_star", "S_wp", "chord", "thickness", "rho")
 
 
 def read_case_scalars(path) -> tuple[dict, dict, dict]:
@@ -368,6 +368,7 @@ def gather(paths: Iterable, case_ids: Iterable[str] | None = None,
             var_attrs.setdefault(k, a)
         vals.setdefault("wall_time", gattrs.get("wall_time", np.nan))
         vals.setdefault("case_json", gattrs.get("case_json", ""))
+        vals.setdefault("status_message", str(gattrs.get("status", "")))
         rows.append(vals)
         first_global = first_global or gattrs
     names = []
@@ -407,6 +408,8 @@ def gather(paths: Iterable, case_ids: Iterable[str] | None = None,
         ds["wall_time"].attrs.setdefault("long_name", "wall-clock time of the case run")
     if "case_json" in ds:
         ds["case_json"].attrs.setdefault("long_name", "full case configuration (JSON)")
+    if "status_message" in ds:
+        ds["status_message"].attrs.setdefault("long_name", "run status (per-case attribute 'status')")
     status = ds["status_code"].values if "status_code" in ds else None
     n = len(ids)
     ds.attrs.update({

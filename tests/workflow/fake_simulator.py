@@ -4,6 +4,7 @@ Results follow the scaling laws exactly with the coefficients below (so fits can
 in the per-case netCDF layout of issue 3. Environment hooks:
   PANELSIM_FAKE_FAIL=<case id>[,<case id>]         raise SolverDivergenceError for those cases
   PANELSIM_FAKE_UNCONVERGED=<case id>[,...]         return converged = 0, status_code = 1
+  PANELSIM_FAKE_CRASH=<case id>[,...]               raise RuntimeError (a bug: the job must fail)
 """
 import json
 import os
@@ -26,6 +27,8 @@ def simulate(case, progress=False):
     cid = case_id(case.Li, case.f, case.DC, case.A_star, case.N, case.N_step)
     if cid in os.environ.get("PANELSIM_FAKE_FAIL", "").split(","):
         raise SolverDivergenceError(f"synthetic divergence of {cid}")
+    if cid in os.environ.get("PANELSIM_FAKE_CRASH", "").split(","):
+        raise RuntimeError(f"synthetic crash of {cid}")
     unconv = cid in os.environ.get("PANELSIM_FAKE_UNCONVERGED", "").split(",")
     k = scaling.predict_k(case.Li, case.DC, case.A_star, FAKE["c1"], FAKE["c2"])
     # a small resolution-dependent perturbation, so the discretisation cases differ

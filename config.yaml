@@ -1,0 +1,75 @@
+# The reproduction study of Akoz & Moored (2018), seed table tab:parameters.
+# Validated against workflow/schemas/config.schema.yaml and panelsim.params.RANGES before any job.
+#   snakemake -j2                         the full study -> results/
+#   snakemake -j2 --config preset=quick   a small sweep at low resolution -> results/quick/
+# Cases of a block: product of its lists; the study: union of the blocks, deduplicated by case id.
+
+preset: full
+results_dir: results
+
+numerics:
+  N: 150                 # body panels (seed); also the reference resolution used by the fits
+  N_step: 150            # time steps per burst period (seed)
+  tolerance: 1.0e-4      # steady state when |C_T,net| < tolerance over a cycle (seed)
+  max_cycles: 400        # cycle limit; reaching it records the case with converged = 0
+  steady_cycles: 2       # consecutive cycles that must meet the tolerance (means over them)
+  min_cycles: 3          # no steady state declared before this many cycles
+  u0: scaling            # start policy: initial speed in m/s (seed: 0.1) or "scaling" (Garrick
+                         # estimate of the final speed; the steady state does not depend on it)
+  wake_method: fast      # treecode rollup with a frozen far wake
+  freeze_distance: 30.0  # chords behind the trailing edge beyond which the wake stops rolling up
+  delta: 0.06            # Krasny core size / chord (seed)
+  te_panel_factor: 0.4   # trailing-edge panel length / (|U| dt) (seed)
+
+sweeps:
+  continuous:            # 3 x 5 x 5 = 75 cases
+    Li: [0.04, 0.08, 0.4]
+    f: [0.2, 0.4, 0.6, 0.8, 1.0]
+    A_star: [0.3, 0.4, 0.5, 0.6, 0.7]
+    DC: [1.0]
+  intermittent:          # 3 x 8 x 5 = 120 cases
+    Li: [0.04, 0.08, 0.4]
+    f: [1.0]
+    A_star: [0.3, 0.4, 0.5, 0.6, 0.7]
+    DC: [0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+  # Discretisation study (seed fig. DiscInd): N and N_step halved and doubled around 150.
+  # N must be even for the panelling, so "half of 150" is N = 76. The N = 150, N_step = 150
+  # case is also an intermittent case and runs once.
+  discretisation_N:
+    Li: [0.08]
+    A_star: [0.5]
+    DC: [0.5]
+    f: [1.0]
+    N: [76, 150, 300]
+    N_step: [150]
+  discretisation_N_step:
+    Li: [0.08]
+    A_star: [0.5]
+    DC: [0.5]
+    f: [1.0]
+    N: [150]
+    N_step: [75, 150, 300]
+
+presets:
+  quick:
+    description: >
+      Reduced sweep at low resolution, end to end in a few minutes on 2 cores (CI). Two
+      continuous frequencies per (Li, A*) so that the intermittent cases can be normalised.
+    results_dir: results/quick
+    numerics:
+      N: 48
+      N_step: 48
+      tolerance: 2.0e-4
+      max_cycles: 150
+      u0: scaling     # start near the final speed (Garrick estimate): fewer cycles
+    sweeps:
+      quick_continuous:
+        Li: [0.08, 0.4]
+        A_star: [0.5, 0.7]
+        f: [0.6, 1.0]
+        DC: [1.0]
+      quick_intermittent:
+        Li: [0.08, 0.4]
+        A_star: [0.5, 0.7]
+        f: [1.0]
+        DC: [0.5, 0.7]

@@ -1,0 +1,176 @@
+"""panelsim.sweep: case ids, config checking, case table, gather."""
+import copy
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from panelsim import SwimmerCase
+from panelsim.params import RANGES
+from panelsim.sweep import (ConfigError, case_id, case_table, effective_config, gather,
+                            load_schema, parse_case_id, status_summary)
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def raw_config():
+    with open(REPO / "config.yaml") as fh:
+        return yaml.safe_load(fh)
+
+
+def test_case_id_format_and_round_trip():
+    assert case_id(0.04, 1.0, 0.5, 0.5) == "Li0.040_f1.00_DC0.50_A0.50"
+    assert case_id(0.4, 0.2, 1, 0.7) == "Li0.400_f0.20_DC1.00_A0.70"
+    assert case_id(0.08, 1.0, 0.5, 0.5, N=300, N_step=150) == "Li0.080_f1.00_DC0.50_A0.50_N300_S150"
+    assert case_id(0.08, 1.0, 0.5, 0.5, N=150, N_step=75) == "Li0.080_f1.00_DC0.50_A0.50_N150_S75"
+    # float noise never reaches the file name
+    assert case_id(0.1 + 0.2 - 0.2, 0.6000000000000001, 0.30000000000000004, 0.5) == \
+        "Li0.100_f0.60_DC0.30_A0.50"
+    for cid in ("Li0.040_f1.00_DC0.50_A0.50", "Li0.080_f1.00_DC0.50_A0.50_N76_S150"):
+        p = parse_case_id(cid)
+        assert case_id(**p) == cid
+    p = parse_case_id("Li0.080_f0.60_DC1.00_A0.70_N48_S48")
+    assert p == {"Li": 0.08, "f": 0.6, "DC": 1.0, "A_star": 0.7, "N": 48, "N_step": 48}
+    with pytest.raises(ValueError):
+        parse_case_id("Li0.04_f1")
+
+
+def test_case_id_refuses_values_it_cannot_represent():
+    with pytest.raises(ConfigError, match="Li"):
+        case_id(0.0425, 1.0, 0.5, 0.5)
+
+
+def test_full_config_case_table(raw_config):
+    eff = effective_config(copy.deepcopy(raw_config))
+    table = case_table(eff)
+    seed = [c for c, r in table.items() if {"continuous", "intermittent"} & set(r["blocks"])]
+    assert len(seed) == 195
+    assert sum(r["DC"] == 1.0 for c, r in table.items() if "continuous" in r["blocks"]) == 75
+    assert sum("intermittent" in r["blocks"] for r in table.values()) == 120
+    disc = [c for c, r in table.items() if set(r["blocks"]) & {"discretisation_N", "discretisation_N_step"}]
+    assert len(disc) == 5                       # the base case is shared ...
+    base = "Li0.080_f1.00_DC0.50_A0.50"
+    assert set(table[base]["blocks"]) == {"intermittent", "discretisation_N", "discretisation_N_step"}
+    assert len(table) == 195 + 4                # ... and runs once
+    assert {"Li0.080_f1.00_DC0.50_A0.50_N76_S150", "Li0.080_f1.00_DC0.50_A0.50_N300_S150",
+            "Li0.080_f1.00_DC0.50_A0.50_N150_S75", "Li0.080_f1.00_DC0.50_A0.50_N150_S300"} <= set(table)
+
+
+def test_quick_preset(raw_config):
+    cfg = copy.deepcopy(raw_config)
+    cfg["preset"] = "quick"
+    eff = effective_config(cfg)
+    assert eff["results_dir"] != "results"
+    table = case_table(eff)
+    assert 6 <= len(table) <= 20
+    rows = list(table.values())
+    for li, a in {(r["Li"], r["A_star"]) for r in rows}:
+        fs = {r["f"] for r in rows if r["Li"] == li and r["A_star"] == a and r["DC"] == 1.0}
+        assert len(fs) >= 2
+    assert any(r["DC"] < 1 for r in rows)
+    assert eff["numerics"]["N"] < 150 and eff["numerics"]["tolerance"] >= 1e-4
+    # numerics not named by the preset keep their defaults
+    assert eff["numerics"]["delta"] == 0.06
+
+
+@pytest.mark.parametrize("mutate, key, allowed", [
+    (lambda c: c.update(bogus=1), "<top level>", "allowed keys"),
+    (lambda c: c["sweeps"]["intermittent"].update(DC=[1.3]), "sweeps.intermittent.DC[0]", "(0, 1]"),
+    (lambda c: c["sweeps"]["continuous"].update(f=[]), "sweeps.continuous.f", "non-empty"),
+    (lambda c: c["sweeps"]["continuous"].update(colour=[1]), "sweeps.continuous", "allowed keys"),
+    (lambda c: c["numerics"].update(N=75), "numerics.N", "multiples of 2"),
+    (lambda c: c["numerics"].update(tolerance=0.0), "numerics.tolerance", "(0, 1)"),
+    (lambda c: c["numerics"].update(wake_method="magic"), "numerics.wake_method", "'fast'"),
+    (lambda c: c.update(preset="nope"), "preset", "quick"),
+    (lambda c: c["sweeps"]["continuous"].update(A_star=[2.5]), "sweeps.continuous.A_star[0]", "2"),
+])
+def test_bad_config_names_key_and_allowed(raw_config, mutate, key, allowed):
+    cfg = copy.deepcopy(raw_config)
+    mutate(cfg)
+    with pytest.raises(ConfigError) as exc:
+        effective_config(cfg)
+    msg = str(exc.value)
+    assert key in msg and allowed in msg, msg
+
+
+def test_schema_ranges_agree_with_params_RANGES():
+    schema = load_schema()
+    defs = schema["$defs"]
+    for name in ("Li", "A_star", "DC", "f"):
+        lo, hi, lo_inc, hi_inc, _ = RANGES[name]
+        items = defs[f"values_{name}"]["items"]
+        assert items.get("minimum" if lo_inc else "exclusiveMinimum") == lo, name
+        if math.isinf(hi):
+            assert "maximum" not in items and "exclusiveMaximum" not in items
+        else:
+            assert items.get("maximum" if hi_inc else "exclusiveMaximum") == hi, name
+    num = defs["numerics"]["properties"]
+    for name in ("tolerance", "delta", "te_panel_factor", "collocation_inset", "freeze_distance",
+                 "max_cycles", "steady_cycles", "min_cycles", "N_step"):
+        lo, hi, lo_inc, hi_inc, _ = RANGES[name]
+        assert num[name].get("minimum" if lo_inc else "exclusiveMinimum") == lo, name
+        if not math.isinf(hi):
+            assert num[name].get("maximum" if hi_inc else "exclusiveMaximum") == hi, name
+    # schema defaults are SwimmerCase's defaults
+    fields = {f.name: f.default for f in dataclasses.fields(SwimmerCase)}
+    for name, sub in num.items():
+        assert sub["default"] == fields[name], name
+    # every numerics key is a SwimmerCase argument
+    assert set(num) <= set(fields)
+
+
+def _fake_case_dataset(cid, status=0):
+    import xarray as xr
+    p = parse_case_id(cid)
+    ds = xr.Dataset({"theta": ("time", np.zeros(5)), "U_cycle": ("cycle", np.ones(3))},
+                    coords={"time": np.arange(5.0), "cycle": np.arange(3)})
+    vals = {"U_mean": 0.1 * p["f"], "St": 0.3, "k": 0.7, "C_T": 0.5, "C_P": 4.0, "C_T_burst": 0.5 / p["DC"],
+            "C_P_burst": 4.0 / p["DC"], "eta": 0.12, "CoT": 0.02, "C_T_net": 1e-5}
+    if status == 2:
+        vals = {k: np.nan for k in vals}
+    for k, v in vals.items():
+        ds[k] = ((), v, {"units": "1", "long_name": k})
+    ds["converged"] = ((), int(status == 0))
+    ds["n_cycles"] = ((), 12)
+    ds["status_code"] = ((), status)
+    for k in ("Li", "A_star", "DC", "f", "N", "N_step"):
+        ds.coords[k] = p[k]
+    ds.coords["m_star"] = 3.86
+    ds.attrs.update(case_json="{}", wall_time=1.5, status="synthetic")
+    return ds
+
+
+def test_gather(tmp_path):
+    ids = ["Li0.040_f1.00_DC1.00_A0.50", "Li0.040_f1.00_DC0.50_A0.50",
+           "Li0.040_f0.60_DC1.00_A0.50", "Li0.080_f1.00_DC0.50_A0.50_N300_S150"]
+    statuses = [0, 1, 2, 0]
+    paths = []
+    for cid, st in zip(ids, statuses):
+        p = tmp_path / f"{cid}.nc"
+        _fake_case_dataset(cid, st).to_netcdf(p)
+        paths.append(p)
+    ds = gather(paths, blocks={ids[0]: ["continuous", "intermittent"]})
+    assert list(ds["case"].values) == ids
+    for c in ("Li", "A_star", "DC", "f", "N", "N_step", "m_star"):
+        assert ds[c].dims == ("case",) and c in ds.coords
+    assert list(ds["N"].values) == [150, 150, 150, 300]
+    assert "time" not in ds.dims and "cycle" not in ds.dims and "theta" not in ds
+    assert list(ds["status_code"].values) == statuses
+    assert list(ds["converged"].values) == [1, 0, 0, 1]
+    assert np.isnan(ds["U_mean"].values[2]) and ds["U_mean"].values[0] == pytest.approx(0.1)
+    assert ds["U_mean"].attrs["long_name"] == "U_mean"
+    assert ds["wall_time"].values[0] == 1.5
+    assert ds["blocks"].values[0] == "continuous,intermittent" and ds["blocks"].values[1] == ""
+    assert ds.attrs["n_converged"] == 2
+    assert ds.attrs["not_converged_cases"] == ids[1] and ds.attrs["failed_cases"] == ids[2]
+    s = status_summary(ds)
+    assert "2 of 4 cases converged" in s and ids[1] in s and ids[2] in s
+    out = tmp_path / "sweep.nc"
+    ds.to_netcdf(out)          # strings and NaNs survive a netCDF round trip
+    import xarray as xr
+    with xr.open_dataset(out) as back:
+        assert list(back["case"].values) == ids

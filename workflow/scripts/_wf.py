@@ -1,0 +1,102 @@
+"""Shared set-up of the workflow scripts (imported after `sys.path.insert(0, snakemake.scriptdir)`).
+
+``setup(snakemake)`` pins every thread pool to the job's ``threads`` (before numba/BLAS are
+imported), puts this checkout's panelsim first on ``sys.path`` and logs to ``snakemake.log[0]``.
+"""
+import importlib.util
+import logging
+import os
+import sys
+from pathlib import Path
+
+THREAD_VARS = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+               "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+REPO = Path(__file__).resolve().parents[2]
+
+#: Test hook: "path/to/module.py:function" replaces panelsim.simulate (used by tests/workflow with
+#: a fast synthetic simulator). Unset in normal use.
+SIMULATOR_ENV = "PANELSIM_WORKFLOW_SIMULATOR"
+
+
+def setup(snakemake, name=None):
+    n = str(max(1, int(getattr(snakemake, "threads", 1) or 1)))
+    for var in THREAD_VARS:
+        os.environ[var] = n
+    if "numba" in sys.modules:  # too late to pin numba's pool via the environment
+        try:
+            import numba
+            numba.set_num_threads(int(n))
+        except Exception:
+            pass
+    if str(REPO) not in sys.path:
+        sys.path.insert(0, str(REPO))
+    logfile = snakemake.log[0] if len(snakemake.log) else None
+    handlers = [logging.StreamHandler(sys.stderr)]
+    if logfile:
+        Path(logfile).parent.mkdir(parents=True, exist_ok=True)
+        handlers.append(logging.FileHandler(logfile, mode="w"))
+    logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
+                        format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    log = logging.getLogger(name or "workflow")
+    early = [m for m in ("numpy", "numba") if m in sys.modules]
+    log.info("threads=%s (%s)%s", n, ", ".join(THREAD_VARS),
+             f"; already imported before set-up: {', '.join(early)}" if early else "")
+    return log
+
+
+def setup_plain(name):
+    """Logging to stderr (the rule redirects it to its log) for scripts run as commands."""
+    if str(REPO) not in sys.path:
+        sys.path.insert(0, str(REPO))
+    logging.basicConfig(level=logging.INFO, stream=sys.stderr, force=True,
+                        format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    log = logging.getLogger(name)
+    log.info("threads: %s", ", ".join(f"{v}={os.environ.get(v, '-')}" for v in THREAD_VARS[:3]))
+    return log
+
+
+def simulator():
+    """panelsim.simulate, or the test hook named by $PANELSIM_WORKFLOW_SIMULATOR."""
+    spec = os.environ.get(SIMULATOR_ENV)
+    if spec:
+        path, _, func = spec.rpartition(":")
+        mspec = importlib.util.spec_from_file_location("_panelsim_test_simulator", path)
+        mod = importlib.util.module_from_spec(mspec)
+        mspec.loader.exec_module(mod)
+        return getattr(mod, func), spec
+    import panelsim
+    return panelsim.simulate, "panelsim.simulate"
+
+
+def write(ds, path):
+    try:
+        from panelsim.io import write_dataset
+    except ImportError:
+        from panelsim.sweep import write_netcdf as write_dataset
+    write_dataset(ds, path)
+
+
+def failed_dataset(case, message):
+    """panelsim.io.failed_case_dataset, or (before panelsim.io lands) a minimal equivalent."""
+    try:
+        from panelsim.io import failed_case_dataset
+    except ImportError:
+        failed_case_dataset = None
+    if failed_case_dataset is not None:
+        return failed_case_dataset(case, message)
+    import json
+
+    import numpy as np
+    import xarray as xr
+    nan = np.nan
+    data = {k: nan for k in ("U_mean", "St", "k", "C_T", "C_P", "C_T_burst", "C_P_burst", "eta",
+                             "CoT", "C_T_net")}
+    ds = xr.Dataset({k: ((), v) for k, v in data.items()})
+    ds["converged"] = ((), np.int8(0))
+    ds["n_cycles"] = ((), np.int32(0))
+    ds["status_code"] = ((), np.int8(2))
+    for k in ("Li", "A_star", "DC", "f", "N", "N_step", "m_star", "S_wp", "chord", "rho"):
+        ds.coords[k] = getattr(case, k)
+    ds.attrs.update({"status_message": message, "case_json": json.dumps(case.as_dict()),
+                     "wall_time": 0.0})
+    return ds
