@@ -39,6 +39,18 @@ def _subtended_angle(px, pz, x1, z1, x2, z2):
 
 
 @njit(cache=True)
+def _panel_frame(px, pz, x1, z1, x2, z2):
+    """Panel length, unit tangent, target in the panel frame (x along t from P1, z along n) and
+    the squared distances to P1 and P2."""
+    L = math.hypot(x2 - x1, z2 - z1)
+    tx, tz = (x2 - x1) / L, (z2 - z1) / L
+    dx, dz = px - x1, pz - z1
+    xl = dx * tx + dz * tz
+    zl = -dx * tz + dz * tx
+    return L, tx, tz, xl, zl, xl * xl + zl * zl, (xl - L) * (xl - L) + zl * zl
+
+
+@njit(cache=True)
 def doublet_panel_potential(px, pz, x1, z1, x2, z2):
     """Potential at (px, pz) of a unit constant-strength doublet panel P1 -> P2. Scalar floats."""
     return -_subtended_angle(px, pz, x1, z1, x2, z2) / TWO_PI
@@ -50,14 +62,7 @@ def source_panel_potential(px, pz, x1, z1, x2, z2):
 
     Unit strength means a volume flux of 1 m^2/s per metre of panel.
     """
-    L = math.hypot(x2 - x1, z2 - z1)
-    tx, tz = (x2 - x1) / L, (z2 - z1) / L
-    # panel frame: x along t from P1, z along n
-    dx, dz = px - x1, pz - z1
-    xl = dx * tx + dz * tz
-    zl = -dx * tz + dz * tx
-    r1sq = xl * xl + zl * zl
-    r2sq = (xl - L) * (xl - L) + zl * zl
+    L, tx, tz, xl, zl, r1sq, r2sq = _panel_frame(px, pz, x1, z1, x2, z2)
     term1 = xl * math.log(r1sq) if r1sq > 0.0 else 0.0
     term2 = (xl - L) * math.log(r2sq) if r2sq > 0.0 else 0.0
     dth = _subtended_angle(px, pz, x1, z1, x2, z2)
@@ -70,13 +75,7 @@ def source_panel_velocity(px, pz, x1, z1, x2, z2):
 
     On the panel itself (z_local = 0, inside the panel) the limit from the +n side is returned.
     """
-    L = math.hypot(x2 - x1, z2 - z1)
-    tx, tz = (x2 - x1) / L, (z2 - z1) / L
-    dx, dz = px - x1, pz - z1
-    xl = dx * tx + dz * tz
-    zl = -dx * tz + dz * tx
-    r1sq = xl * xl + zl * zl
-    r2sq = (xl - L) * (xl - L) + zl * zl
+    L, tx, tz, xl, zl, r1sq, r2sq = _panel_frame(px, pz, x1, z1, x2, z2)
     ul = math.log(r1sq / r2sq) / FOUR_PI if (r1sq > 0.0 and r2sq > 0.0) else 0.0
     dth = _subtended_angle(px, pz, x1, z1, x2, z2)
     if zl == 0.0 and 0.0 < xl < L:

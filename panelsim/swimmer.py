@@ -171,7 +171,7 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
                       file=sys.stderr, flush=True)
             elif callable(progress):
                 progress(j, means["U"], ctnet)
-            log.debug("cycle %d U=%.6f C_T_net=%.3e", j, means["U"], ctnet)
+            log.info("cycle %d U=%.6f m/s C_T_net=%+.3e", j, means["U"], ctnet)
             next_cycle_end += T_cycle
             recent = [abs(c["C_T_net"]) < case.tolerance for c in cycles[-case.steady_cycles:]]
             converged = (j >= max(case.min_cycles, case.steady_cycles) and all(recent))
