@@ -22,7 +22,7 @@ from .forces import drag_law
 from .geometry import teardrop
 from .io import build_dataset
 from .kinematics import PitchKinematics
-from .metrics import cumulative_trapezoid
+from .metrics import coefficients, cumulative_trapezoid
 from .params import SwimmerCase
 from .simulation import Simulation
 
@@ -190,16 +190,13 @@ def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, 
     window = cycles[-case.steady_cycles:] if converged else cycles[-1:]
     last = {k: float(np.mean([c[k] for c in window])) for k in window[0]}
     last["C_T_net"] = cycles[-1]["C_T_net"]
-    A = case.A_star * case.chord
-    S_p = case.chord
-    q = case.rho * S_p * case.f ** 2 * A ** 2
     Um = last["U"]
-    C_T = last["thrust"] / q
-    C_P = last["power"] / (q * Um)
+    coef = coefficients(case.rho, case.chord, case.f, case.A_star * case.chord, Um,
+                        last["thrust"], last["power"], last["TU"], m)
     scalars = {
-        "U_mean": Um, "St": case.f * A / Um, "k": case.f * case.chord / Um,
-        "C_T": C_T, "C_P": C_P, "C_T_burst": C_T / case.DC, "C_P_burst": C_P / case.DC,
-        "eta": last["TU"] / last["power"], "CoT": last["power"] / (m * Um),
+        "U_mean": Um, "St": coef["St"], "k": case.f * case.chord / Um,
+        "C_T": coef["C_T"], "C_P": coef["C_P"], "C_T_burst": coef["C_T"] / case.DC,
+        "C_P_burst": coef["C_P"] / case.DC, "eta": coef["eta"], "CoT": coef["CoT"],
         "C_T_net": last["C_T_net"], "converged": int(converged), "n_cycles": len(cycles),
         "status_code": 0 if converged else 1,
         "thrust_mean": last["thrust"], "power_mean": last["power"], "drag_mean": last["drag"],
