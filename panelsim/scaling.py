@@ -36,6 +36,8 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
+from . import theory as _theory
+
 __all__ = [
     "SEED_COEFFICIENTS", "GARRICK_C1", "GARRICK_C2", "SEED_NOTE",
     "theodorsen", "wake_function", "k_star", "phi1", "phi2", "ct_cont", "cp_cont",
@@ -55,48 +57,9 @@ SEED_NOTE = ("The seed's printed c1 = 0.536, c2 = 2.3 cannot reproduce the seed'
 # --------------------------------------------------------------------------------------------
 # Theodorsen / Garrick
 # --------------------------------------------------------------------------------------------
-def _theodorsen_local(k_T):
-    from scipy.special import hankel2
-    k_T = np.asarray(k_T, dtype=float)
-    h1 = hankel2(1, k_T)
-    h0 = hankel2(0, k_T)
-    return h1 / (h1 + 1j * h0)
-
-
-def theodorsen(k_T):
-    """Theodorsen's C(k_T) = F + iG at k_T = omega b / U (panelsim.theory when available)."""
-    try:
-        from .theory import theodorsen as _th
-    except ImportError:
-        return _theodorsen_local(k_T)
-    k_T = np.asarray(k_T, dtype=float)
-    if k_T.ndim == 0:
-        return complex(_th(float(k_T)))
-    return np.array([complex(_th(float(x))) for x in k_T.ravel()]).reshape(k_T.shape)
-
-
-def _wake_local(k):
-    k = np.asarray(k, dtype=float)
-    C = _theodorsen_local(np.pi * k)
-    F, G = C.real, C.imag
-    pk = np.pi * k
-    return 1.5 * F + F / pk ** 2 - G / (2.0 * pk) - (F ** 2 + G ** 2) * (1.0 / pk ** 2 + 2.25)
-
-
-def wake_function(k):
-    """The seed's w(k) (eq. Ct_cont) with k = f c / U; vectorised. >= 3/16 for every k."""
-    k = np.asarray(k, dtype=float)
-    try:
-        from .theory import garrick_wake_function as _w
-    except ImportError:
-        return _wake_local(k)
-    try:
-        out = np.asarray(_w(k), dtype=float)
-        if out.shape == k.shape:
-            return out
-    except Exception:  # scalar-only implementation
-        pass
-    return np.array([float(_w(float(x))) for x in k.ravel()]).reshape(k.shape)
+# Theodorsen's C(k_T) and the seed's w(k) (eq. Ct_cont, k = f c / U; >= 3/16 for every k)
+theodorsen = _theory.theodorsen
+wake_function = _theory.garrick_wake_function
 
 
 def k_star(k, St):
