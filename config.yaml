@@ -17,7 +17,8 @@ numerics:
   u0: scaling            # start policy: initial speed in m/s (seed: 0.1) or "scaling" (Garrick
                          # estimate of the final speed; the steady state does not depend on it)
   wake_method: fast      # treecode rollup with a frozen far wake
-  freeze_distance: 30.0  # chords behind the trailing edge beyond which the wake stops rolling up
+  freeze_distance: 15.0  # chords behind the trailing edge beyond which the wake stops rolling up
+                         # (keeps inducing); Ubar, CoT within ~1e-4 of direct (issue 4)
   delta: 0.06            # Krasny core size / chord (seed)
   te_panel_factor: 0.4   # trailing-edge panel length / (|U| dt) (seed)
 
@@ -50,6 +51,56 @@ sweeps:
     N: [150]
     N_step: [75, 150, 300]
 
+# Figures of the seed (workflow/rules/figures.smk; `snakemake -j2 figures`). Each figure is made
+# from the netCDF results alone. Time-series figures use the sweep's case files when the case is
+# in the sweep with the same numerics, else a dedicated run (<results_dir>/figure_runs/); the
+# flow-field figures use wake-snapshot runs (<results_dir>/flow/). Sweep-based figures pick the
+# nearest available Li / A* / DC when the seed's value is absent and say so on the figure.
+figures:
+  output_dir: figures    # <label>.png and <label>.pdf
+  dpi: 300
+  velocity:              # seed fig. velocity: start from U0 = 0.1 m/s as the seed does
+    Li: 0.04
+    A_star: 0.7
+    f: 1.0
+    DC: [1.0, 0.5]
+    u0: 0.1
+  thrust_over_cycle:
+    Li: 0.04
+    A_star: 0.7
+    f: 1.0
+    DC: [0.6, 0.8, 1.0]
+  performance:           # panel (a); panels (b-d) show every Li of the sweep
+    Li: 0.4
+    A_star: 0.7
+  mechanism:             # (a, b, e, f) at Li, A*; (c, d) mark the two highlighted swimmers
+    Li: 0.08
+    A_star: 0.7
+    highlight:
+      - {Li: 0.04, A_star: 0.7}
+      - {Li: 0.4, A_star: 0.3}
+    highlight_DC: [1.0, 0.2]
+  discretisation:        # seed fig. DiscInd (the sweep's discretisation study)
+    Li: 0.08
+    A_star: 0.5
+    DC: 0.5
+    f: 1.0
+    N: [76, 150, 300]
+    N_step: [75, 150, 300]
+  flow:                  # wake snapshots after steady state; Li, A*, f of the intermittent runs
+    Li: 0.08
+    A_star: 0.7
+    f: 1.0
+    DC: [0.2, 0.4, 0.6, 0.8]
+    generic_DC: 0.2                       # fig. generic_flow_field and the average_jet pair
+    generic_times: [0.05, 0.2, 0.6, 1.0]  # t / T_cycle
+    similarity_phase: 1.0                 # fig. DC_similarity at t / T_burst (end of the burst)
+    n_mean_snapshots: 40                  # uniform in t / T_cycle, for the time-averaged field
+    grid_spacing: 0.025                   # chords
+    vorticity_window: [-1.0, 22.0, -2.5, 2.5]   # x/c (from the leading edge), z/c
+    mean_window: [-1.0, 12.0, -2.0, 2.0]
+    numerics: {}                          # overrides of `numerics` for the snapshot runs
+
 presets:
   quick:
     description: >
@@ -73,3 +124,19 @@ presets:
         A_star: [0.5, 0.7]
         f: [1.0]
         DC: [0.5, 0.7]
+    # Every figure at low resolution (CI), from the runs above and the preset's numerics; what
+    # is not listed here takes the schema defaults (the seed's selections, as in `figures` above).
+    # Sweep-based figures then use the nearest Li / A* / DC this sweep has and say so.
+    figures:
+      output_dir: results/quick/figures
+      dpi: 150
+      discretisation:    # no discretisation block in this sweep: dedicated runs around N = 48
+        Li: 0.08
+        A_star: 0.5
+        DC: 0.5
+        f: 1.0
+        N: [24, 48, 96]
+        N_step: [24, 48, 96]
+      flow:              # the rest of flow (cases, times, windows) as in the schema defaults
+        n_mean_snapshots: 20
+        grid_spacing: 0.05
