@@ -24,6 +24,8 @@ rule all:
         SWEEP,
         SCALING,
         NORMALISED,
+        # the seed's figures (workflow/rules/figures.smk; defined after this rule, hence lazy)
+        lambda wildcards: figure_targets(),
 
 
 include: "workflow/rules/simulate.smk"

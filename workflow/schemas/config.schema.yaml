@@ -28,6 +28,9 @@ properties:
     additionalProperties:
       $ref: "#/$defs/preset"
     default: {}
+  figures:
+    $ref: "#/$defs/figures"
+    default: {}
 
 $defs:
   values_Li:
@@ -177,6 +180,7 @@ $defs:
       numerics:
         $ref: "#/$defs/numerics_override"
       sweeps: {$ref: "#/$defs/sweeps"}
+      figures: {$ref: "#/$defs/figures"}
 
   numerics_override:
     description: like numerics, without defaults (only what the preset changes)
@@ -199,3 +203,146 @@ $defs:
       te_panel_factor: {type: number, exclusiveMinimum: 0, maximum: 10}
       collocation_inset: {type: number, minimum: 0, exclusiveMaximum: 1}
       rollup: {type: boolean}
+
+  # ---- figures (workflow/rules/figures.smk): what each seed figure shows; defaults = the seed ----
+  fig_Li: {type: number, exclusiveMinimum: 0}
+  fig_A_star: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 2}
+  fig_DC: {type: number, exclusiveMinimum: 0, maximum: 1}
+  fig_f: {type: number, exclusiveMinimum: 0}
+  fig_DC_list:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {$ref: "#/$defs/fig_DC"}
+  fig_pair:
+    type: object
+    additionalProperties: false
+    required: [Li, A_star]
+    properties:
+      Li: {$ref: "#/$defs/fig_Li"}
+      A_star: {$ref: "#/$defs/fig_A_star"}
+  fig_window:
+    type: array
+    minItems: 4
+    maxItems: 4
+    items: {type: number}
+    description: "[x_min, x_max, z_min, z_max] in chords, x from the leading edge"
+
+  figures:
+    type: object
+    additionalProperties: false
+    description: selections and resolution of the seed's figures (defaults are the seed's choices)
+    properties:
+      output_dir:
+        type: string
+        minLength: 1
+        default: figures
+        description: folder for <label>.png and <label>.pdf
+      dpi: {type: integer, minimum: 50, maximum: 1200, default: 300}
+      velocity:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "fig. velocity: swimming speed vs t/T_cycle for two duty cycles"
+        properties:
+          Li: {$ref: "#/$defs/fig_Li", default: 0.04}
+          A_star: {$ref: "#/$defs/fig_A_star", default: 0.7}
+          f: {$ref: "#/$defs/fig_f", default: 1.0}
+          DC: {$ref: "#/$defs/fig_DC_list", default: [1.0, 0.5]}
+          u0:
+            description: "initial speed of these runs (seed 0.1 m/s); null: the sweep's numerics.u0"
+            default: 0.1
+            oneOf:
+              - {type: number, exclusiveMinimum: 0}
+              - {type: string, enum: [scaling]}
+              - {type: "null"}
+      thrust_over_cycle:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "fig. thrust_over_cycle: instantaneous C_T and C_P over a steady cycle"
+        properties:
+          Li: {$ref: "#/$defs/fig_Li", default: 0.04}
+          A_star: {$ref: "#/$defs/fig_A_star", default: 0.7}
+          f: {$ref: "#/$defs/fig_f", default: 1.0}
+          DC: {$ref: "#/$defs/fig_DC_list", default: [0.6, 0.8, 1.0]}
+      performance:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "fig. performance (a): CoT vs mean speed at this Li and A*"
+        properties:
+          Li: {$ref: "#/$defs/fig_Li", default: 0.4}
+          A_star: {$ref: "#/$defs/fig_A_star", default: 0.7}
+      mechanism:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "fig. mechanism: (a, b, e, f) at Li, A*; (c, d) highlight two swimmers"
+        properties:
+          Li: {$ref: "#/$defs/fig_Li", default: 0.08}
+          A_star: {$ref: "#/$defs/fig_A_star", default: 0.7}
+          highlight:
+            type: array
+            items: {$ref: "#/$defs/fig_pair"}
+            maxItems: 4
+            default: [{Li: 0.04, A_star: 0.7}, {Li: 0.4, A_star: 0.3}]
+          highlight_DC:
+            type: array
+            items: {$ref: "#/$defs/fig_DC"}
+            minItems: 2
+            maxItems: 2
+            default: [1.0, 0.2]
+      discretisation:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "fig. DiscInd: mean speed and CoT vs N_step and vs N"
+        properties:
+          Li: {$ref: "#/$defs/fig_Li", default: 0.08}
+          A_star: {$ref: "#/$defs/fig_A_star", default: 0.5}
+          DC: {$ref: "#/$defs/fig_DC", default: 0.5}
+          f: {$ref: "#/$defs/fig_f", default: 1.0}
+          N: {$ref: "#/$defs/values_N", default: [76, 150, 300]}
+          N_step: {$ref: "#/$defs/values_N_step", default: [75, 150, 300]}
+      flow:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "figs. generic_flow_field, DC_similarity, average_jet: wake-snapshot runs"
+        properties:
+          Li: {$ref: "#/$defs/fig_Li", default: 0.08}
+          A_star: {$ref: "#/$defs/fig_A_star", default: 0.7}
+          f: {$ref: "#/$defs/fig_f", default: 1.0}
+          DC: {$ref: "#/$defs/fig_DC_list", default: [0.2, 0.4, 0.6, 0.8]}
+          generic_DC: {$ref: "#/$defs/fig_DC", default: 0.2}
+          generic_times:
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0, maximum: 1}
+            default: [0.05, 0.2, 0.6, 1.0]
+            description: t / T_cycle of the snapshots of fig. generic_flow_field
+          similarity_phase:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 1.0
+            description: t / T_burst of the snapshots of fig. DC_similarity
+          n_mean_snapshots:
+            type: integer
+            minimum: 2
+            maximum: 400
+            default: 40
+            description: snapshots uniform in t / T_cycle for the time-averaged velocity field
+          grid_spacing:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.025
+            description: grid spacing of the sampled fields, chords
+          vorticity_window: {$ref: "#/$defs/fig_window", default: [-1.0, 22.0, -2.5, 2.5]}
+          mean_window: {$ref: "#/$defs/fig_window", default: [-1.0, 12.0, -2.0, 2.0]}
+          numerics:
+            $ref: "#/$defs/numerics_override"
+            default: {}
+            description: overrides of numerics for the snapshot runs
