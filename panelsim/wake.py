@@ -61,6 +61,13 @@ class WakeState:
         """Advance n_frozen over the oldest nodes farther than ``distance`` (m) from the TE.
 
         Only the prefix grows, and each node is examined once when it freezes: O(1) amortised.
+        Frozen nodes stop rolling up but keep inducing, and nothing about their circulation
+        changes (gamma, mu untouched): Kelvin's theorem holds exactly. The default distance,
+        30 chords (params.Numerics), is the shortest measured at which freezing changes
+        per-cycle C_T, C_P of a strong-wake prescribed case (A* = 0.5, k = 1, N = 150, 80 cycles)
+        by <= 2e-4; at 10-25 chords that error was a systematic ~1e-3. Swimmer Ubar and CoT are
+        less sensitive (<= 6e-5 at 10-30 chords, Li = 0.08, N = 150). Issue 4 report;
+        tests/physics/test_fastwake_run.py.
         """
         nf = self.n_frozen
         d2 = distance * distance
