@@ -82,3 +82,17 @@ def test_intermittent_coast_is_unforced_deceleration():
     assert np.all(np.diff(ds.U.values[coast]) < 0)
     peak = np.abs(ds.thrust.values).max()
     assert np.abs(ds.thrust.values[coast]).max() < 0.1 * peak
+
+
+def test_discretisation_case_doubling_resolution():
+    """Seed discretisation case (Li = 0.08, A* = 0.5, DC = 0.5, f = 1 Hz) at reduced resolution:
+    doubling N or N_step changes Ubar and CoT by < 3 % at N = N_step = 48 (measured: N x2:
+    +1.5 %, -2.3 %; N_step x2: -1.0 %, -1.6 %). At the paper's 150 the full sweep measured
+    N x2: -0.21 %, -1.26 % and N_step x2: -0.35 %, -0.18 % (< 2 %, as the seed)."""
+    base = dict(Li=0.08, A_star=0.5, DC=0.5, f=1.0, u0="scaling")
+    ref = panelsim.simulate(panelsim.SwimmerCase(N=48, N_step=48, **base))
+    for N, S in ((96, 48), (48, 96)):
+        ds = panelsim.simulate(panelsim.SwimmerCase(N=N, N_step=S, **base))
+        assert ds.converged.item() == 1
+        assert abs(ds.U_mean.item() / ref.U_mean.item() - 1) < 0.03
+        assert abs(ds.CoT.item() / ref.CoT.item() - 1) < 0.03
