@@ -16,4 +16,7 @@ def test_readme_python_example(tmp_path):
         exec(compile(code, "README.md", "exec"), {})
     finally:
         os.chdir(cwd)
+        import matplotlib.pyplot as plt
+
+        plt.close("all")  # the example uses pyplot; leave no open figure for later tests
     assert (tmp_path / "case.nc").exists() and (tmp_path / "U.png").stat().st_size > 1000
