@@ -100,7 +100,31 @@ class Numerics:
 
 
 @dataclass(frozen=True)
-class PrescribedCase:
+class _CaseNumerics:
+    """The numerical settings every case carries (fields shared by the case dataclasses)."""
+
+    N: int = 150
+    N_step: int = 150
+    delta: float = 0.06
+    te_panel_factor: float = 0.4
+    collocation_inset: float = 0.15
+    rollup: bool = True
+    wake_method: str = "fast"
+    freeze_distance: float = 30.0
+
+    def numerics(self) -> Numerics:
+        """The case's :class:`Numerics` (validates them)."""
+        return Numerics(N=self.N, N_step=self.N_step, delta=self.delta,
+                        te_panel_factor=self.te_panel_factor,
+                        collocation_inset=self.collocation_inset, rollup=self.rollup,
+                        wake_method=self.wake_method, freeze_distance=self.freeze_distance)
+
+    def as_dict(self):
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class PrescribedCase(_CaseNumerics):
     """A foil pitching about its leading edge while towed at constant speed U (issue 2)."""
 
     A_star: float = 0.5
@@ -112,35 +136,19 @@ class PrescribedCase:
     chord: float = 0.07
     rho: float = 1000.0
     envelope_m: float = 9.0
-    N: int = 150
-    N_step: int = 150
-    delta: float = 0.06
-    te_panel_factor: float = 0.4
-    collocation_inset: float = 0.15
-    rollup: bool = True
-    wake_method: str = "direct"
-    freeze_distance: float = 30.0
+    wake_method: str = "direct"     # the exact reference by default for towed foils
 
     def __post_init__(self):
         _check_all(self, ("A_star", "k", "U", "DC", "n_cycles", "thickness", "chord", "rho", "envelope_m"))
         self.numerics()  # validates the numerical settings
 
-    def numerics(self) -> Numerics:
-        return Numerics(N=self.N, N_step=self.N_step, delta=self.delta,
-                        te_panel_factor=self.te_panel_factor,
-                        collocation_inset=self.collocation_inset, rollup=self.rollup,
-                        wake_method=self.wake_method, freeze_distance=self.freeze_distance)
-
     @property
     def f(self) -> float:
         return self.k * self.U / self.chord
 
-    def as_dict(self):
-        return dataclasses.asdict(self)
-
 
 @dataclass(frozen=True)
-class SwimmerCase:
+class SwimmerCase(_CaseNumerics):
     """The seed's self-propelled swimmer: virtual body with drag law + pitching teardrop (issue 3)."""
 
     Li: float = 0.08
@@ -158,14 +166,6 @@ class SwimmerCase:
     steady_cycles: int = 2           # ... in this many consecutive cycles (means over them) ...
     min_cycles: int = 3              # ... and not before this many cycles (start-up transient)
     max_cycles: int = 400
-    N: int = 150
-    N_step: int = 150
-    delta: float = 0.06
-    te_panel_factor: float = 0.4
-    collocation_inset: float = 0.15
-    rollup: bool = True
-    wake_method: str = "fast"
-    freeze_distance: float = 30.0
 
     def __post_init__(self):
         _check_all(self, ("Li", "A_star", "DC", "f", "m_star", "S_wp", "chord", "thickness", "rho",
@@ -177,12 +177,6 @@ class SwimmerCase:
             check_range("u0", self.u0)
         self.numerics()
 
-    def numerics(self) -> Numerics:
-        return Numerics(N=self.N, N_step=self.N_step, delta=self.delta,
-                        te_panel_factor=self.te_panel_factor,
-                        collocation_inset=self.collocation_inset, rollup=self.rollup,
-                        wake_method=self.wake_method, freeze_distance=self.freeze_distance)
-
     @property
     def C_D(self) -> float:
         return self.Li / self.S_wp
@@ -191,5 +185,3 @@ class SwimmerCase:
         """Body mass per unit span, kg/m: m = m* rho S_p c with S_p = c * 1 m."""
         return self.m_star * self.rho * self.chord * self.chord
 
-    def as_dict(self):
-        return dataclasses.asdict(self)
