@@ -45,6 +45,50 @@ _STACK = 512   # as fastwake.wake_evaluator: about the target plus the source tr
 
 
 @njit(**_HOT)
+def _p2p_velocity_paired(px, pz, i0, i1, wx, wz, gamma, s0, s1, d2, out_u, out_w):
+    """fastwake's exact leaf-pair sum (_p2p_velocity: the Krasny-blob velocity of nodes
+    s0..s1-1 added at targets i0..i1-1) with the targets taken two at a time and one division
+    for both: 1/a = b/(ab), 1/b = a/(ab). The division bounds that loop (one per pair); this
+    one costs ~25 % less and differs by round-off only (~1 ulp more per pair). a, b >= delta^2,
+    so ab cannot underflow for any core the code allows."""
+    sx = wx[s0:s1]
+    sz = wz[s0:s1]
+    sg = gamma[s0:s1]
+    m = sx.shape[0]
+    i = i0
+    while i + 1 < i1:
+        xa = px[i]
+        za = pz[i]
+        xb = px[i + 1]
+        zb = pz[i + 1]
+        ua = 0.0
+        wa = 0.0
+        ub = 0.0
+        wb = 0.0
+        for j in range(m):
+            dxa = xa - sx[j]
+            dza = za - sz[j]
+            dxb = xb - sx[j]
+            dzb = zb - sz[j]
+            ra = dxa * dxa + dza * dza + d2
+            rb = dxb * dxb + dzb * dzb + d2
+            r = sg[j] / (ra * rb)
+            ca = rb * r
+            cb = ra * r
+            ua -= ca * dza
+            wa += ca * dxa
+            ub -= cb * dzb
+            wb += cb * dxb
+        out_u[i] += ua / TWO_PI
+        out_w[i] += wa / TWO_PI
+        out_u[i + 1] += ub / TWO_PI
+        out_w[i + 1] += wb / TWO_PI
+        i += 2
+    if i < i1:
+        _p2p_velocity(px, pz, i, i1, wx, wz, gamma, s0, s1, d2, out_u, out_w)
+
+
+@njit(**_HOT)
 def _traverse_velocity(root, px, pz, t_start, t_end, t_child, t_cen, t_rad, wx, wz, gamma,
                        n, leaf, offsets, s_cen, s_rad, mom, p, theta, cutoff, d2, binom, cs,
                        loc, has_loc, out_u, out_w):
@@ -77,8 +121,8 @@ def _traverse_velocity(root, px, pz, t_start, t_end, t_child, t_cen, t_rad, wx, 
         t_leaf = t_child[T] < 0
         if l == 0:
             if t_leaf:
-                _p2p_velocity(px, pz, t_start[T], t_end[T], wx, wz, gamma, s0,
-                              min(s0 + leaf, n), d2, out_u, out_w)
+                _p2p_velocity_paired(px, pz, t_start[T], t_end[T], wx, wz, gamma, s0,
+                                     min(s0 + leaf, n), d2, out_u, out_w)
                 continue
             split_target = True
         else:
@@ -345,6 +389,103 @@ def cross_body_velocity(px, pz, sources, zc, r_far, mom_s, mom_g, mom_c, delta, 
     return near, n_near
 
 
+@njit(cache=True)
+def cross_terms(tx, tz, t_off, bodies, zc, r_far, mom_s, mom_g, mom_c, delta, tip_x, tip_z,
+                tip_gamma, body_x, body_z, n_off, sigma, mu, s_off, mu_te, near_factor,
+                wake_of, leaf_t, src_wx, src_wz, src_gamma, node_off, n_nodes, leaf, lvl_off,
+                offsets, blk_off, s_cen, s_rad, s_mom, theta, cutoff, w_delta, p, binom,
+                out_u, out_w):
+    """ADD, at every target set of the school, what :func:`_school_rollup_combined` adds, in
+    its order: the own wake (tree_evaluate_serial on the set's chain-order tree, as
+    FastWake.velocity with ordered=True), every fast body's far field and tip
+    (:func:`cross_body_velocity`), its exact panel sums at the targets within its far-field
+    radius (kernels.body_induced_velocity), then every OTHER fast wake's tree on the set's
+    Morton target tree (:func:`cross_wake_velocity`). One call per step instead of about ten
+    per target set: the same operations in the same order, so the same numbers.
+
+    Parameters
+    ----------
+    tx, tz : stacked target sets (set j: t_off[j]:t_off[j+1]), m; out_u, out_w : the same
+        layout, ADDed. bodies : (S,) int64 rows of the fast bodies in the stacked body arrays
+        (zc .. tip_gamma as for cross_body_velocity; body_x, body_z at n_off, sigma, mu at
+        s_off, mu_te : (B,) their singularities; near_factor as kernels'). wake_of : (M,) int64
+        source index (in the _SourceTrees layout src_wx .. w_delta) of body j's wake, -1 if it
+        has no source tree. leaf_t : target leaf size; p, binom : expansion order and table.
+    """
+    M = t_off.shape[0] - 1
+    S = bodies.shape[0]
+    for j in range(M):
+        a, b = t_off[j], t_off[j + 1]
+        n_t = b - a
+        if n_t == 0:
+            continue
+        px = tx[a:b]
+        pz = tz[a:b]
+        u = out_u[a:b]
+        w = out_w[a:b]
+        s = wake_of[j]
+        if s >= 0:     # the own wake: FastWake.velocity(..., ordered=True), the same call
+            start, end, child, cen, rad = build_target_tree(px, pz, leaf_t)
+            oa = np.zeros(n_t)
+            ob = np.zeros(n_t)
+            n0, n1 = node_off[s], node_off[s] + n_nodes[s]
+            tree_evaluate_serial(px, pz, start, end, child, cen, rad, target_subroots(child, 1),
+                                 src_wx[n0:n1], src_wz[n0:n1], src_gamma[n0:n1],
+                                 src_gamma[n0:n1], n_nodes[s], leaf[s],
+                                 offsets[lvl_off[s]:lvl_off[s + 1]],
+                                 s_cen[blk_off[s]:blk_off[s + 1]],
+                                 s_rad[blk_off[s]:blk_off[s + 1]],
+                                 s_mom[blk_off[s]:blk_off[s + 1]], False, p, theta[s],
+                                 cutoff[s], w_delta[s], binom, oa, ob)
+            for q in range(n_t):
+                u[q] += oa[q]
+                w[q] += ob[q]
+        if S:
+            near, n_near = cross_body_velocity(px, pz, bodies, zc, r_far, mom_s, mom_g, mom_c,
+                                               delta, tip_x, tip_z, tip_gamma, u, w)
+            for k in range(S):
+                nk = n_near[k]
+                if nk:
+                    i = bodies[k]
+                    idx = near[k, :nk]
+                    un = np.zeros(nk)
+                    wn = np.zeros(nk)
+                    body_induced_velocity(px[idx], pz[idx], body_x[n_off[i]:n_off[i + 1]],
+                                          body_z[n_off[i]:n_off[i + 1]],
+                                          sigma[s_off[i]:s_off[i + 1]],
+                                          mu[s_off[i]:s_off[i + 1]], mu_te[i], delta[i],
+                                          near_factor, un, wn)
+                    for q in range(nk):
+                        u[idx[q]] += un[q]
+                        w[idx[q]] += wn[q]
+        n_src = 0
+        for i in range(M):
+            if i != j and wake_of[i] >= 0:
+                n_src += 1
+        if n_src == 0:
+            continue
+        sources = np.empty(n_src, dtype=np.int64)
+        n_src = 0
+        for i in range(M):
+            if i != j and wake_of[i] >= 0:
+                sources[n_src] = wake_of[i]
+                n_src += 1
+        order = morton_order(px, pz)
+        qx = px[order]
+        qz = pz[order]
+        start, end, child, cen, rad = build_target_tree(qx, qz, leaf_t)
+        subroots = target_subroots(child, 1)
+        ca = np.zeros(n_t)
+        cb = np.zeros(n_t)
+        cross_wake_velocity(qx, qz, start, end, child, cen, rad, subroots, sources, src_wx,
+                            src_wz, src_gamma, node_off, n_nodes, leaf, lvl_off, offsets,
+                            blk_off, s_cen, s_rad, s_mom, theta, cutoff, w_delta, p, binom,
+                            ca, cb)
+        for q in range(n_t):
+            u[order[q]] += ca[q]
+            w[order[q]] += cb[q]
+
+
 class TargetTree:
     """Order and target tree of one target set, as FastWake._evaluate builds them: the Morton
     order, or the given order for ``ordered`` (chain) targets."""
@@ -463,6 +604,8 @@ def _school_rollup_combined(sims, targets):
                  np.array([sings[i].tip_x for i in fb]), np.array([sings[i].tip_z for i in fb]),
                  np.array([tip_gamma[i] for i in fb]))
         row = {i: k for k, i in enumerate(fb)}
+    if all(fast) and _compiled_ok(evs, trees_fw, targets):
+        return _combined_compiled(sims, targets, sings, fast, evs, src, stack, fb)
     out = []
     for j, (px, pz) in enumerate(targets):
         n_t = px.shape[0]
@@ -507,6 +650,44 @@ def _school_rollup_combined(sims, targets):
             _cross_wakes(src, fws, px, pz, trees, u, w)
         out.append((u, w))
     return out
+
+
+def _compiled_ok(evs, trees_fw, targets):
+    """Whether :func:`cross_terms` computes what the per-set loop would: every non-empty wake
+    has a source tree (the direct ones are added in body order by the loop), the trees share
+    the expansion order and target leaves, and every target set is evaluated serially."""
+    if not trees_fw or any(fw.n_nodes and fw._direct() for fw in evs):
+        return False
+    fw0 = trees_fw[0]
+    if any((fw.order, fw.target_leaf_size, fw.parallel_min)
+           != (fw0.order, fw0.target_leaf_size, fw0.parallel_min) for fw in trees_fw):
+        return False
+    return get_num_threads() == 1 or all(px.shape[0] < fw0.parallel_min for px, _ in targets)
+
+
+def _combined_compiled(sims, targets, sings, fast, evs, src, stack, fb):
+    """:func:`_school_rollup_combined` in one :func:`cross_terms` call (the same operations in
+    the same order)."""
+    M = len(sims)
+    t_off = _offsets([px.shape[0] for px, _ in targets])
+    u = np.zeros(int(t_off[-1]))
+    w = np.zeros(int(t_off[-1]))
+    tx = np.concatenate([px for px, _ in targets])
+    tz = np.concatenate([pz for _, pz in targets])
+    cat = np.concatenate
+    s_fb = [sings[i] for i in fb]
+    wake_of = np.array([src.index.get(id(fw), -1) if fw.n_nodes else -1 for fw in evs],
+                       dtype=np.int64)
+    fw0 = next(fw for fw in evs if fw.n_nodes and not fw._direct())
+    cross_terms(tx, tz, t_off, np.arange(len(fb), dtype=np.int64), *stack,
+                cat([s.body_x for s in s_fb]), cat([s.body_z for s in s_fb]),
+                _offsets([s.body_x.shape[0] for s in s_fb]), cat([s.sigma for s in s_fb]),
+                cat([s.mu for s in s_fb]), _offsets([s.mu.shape[0] for s in s_fb]),
+                np.array([s.mu_te for s in s_fb]), SOURCE_NEAR_FACTOR, wake_of,
+                fw0.target_leaf_size, src.wx, src.wz, src.gamma, src.node_off, src.n_nodes,
+                src.leaf, src.lvl_off, src.offsets, src.blk_off, src.cen, src.rad, src.mom,
+                src.theta, src.cutoff, src.delta, fw0.order, fw0._binom, u, w)
+    return [(u[t_off[j]:t_off[j + 1]], w[t_off[j]:t_off[j + 1]]) for j in range(M)]
 
 
 def school_rollup(sims, targets, combine=None):
