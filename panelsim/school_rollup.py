@@ -25,12 +25,14 @@ Lengths in m, velocities in m/s.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import get_num_threads, njit
 
 from .fastwake import (build_target_tree, morton_order, target_subroots, tree_evaluate,
                        tree_evaluate_serial)
-from .fastwake.body_far_field import BodyFarField, body_far_velocity
+from .fastwake.body_far_field import KC, BodyFarField, body_far_velocity, body_multipole
 from .fastwake.tree import _HOT, TWO_PI, _horner, _l2l, _m2l, root_level
 from .fastwake.wake_evaluator import _p2p_velocity
 from .kernels import blob_velocity, body_induced_velocity
@@ -41,6 +43,8 @@ from .velocity import SOURCE_NEAR_FACTOR, FastWakeModel, induced_velocity
 # same dual-tree decisions and kernels as fastwake.tree_evaluate_serial and
 # fastwake.body_far_velocity for every source, in one compiled call per target set, so that the
 # local expansions of the target tree collect every source wake before ONE downward pass.
+#: terms of each body's multipole (BodyFarField's default, the lone body's)
+FAR_ORDER = 18
 _STACK = 512   # as fastwake.wake_evaluator: about the target plus the source tree's depth
 
 
@@ -486,6 +490,34 @@ def cross_terms(tx, tz, t_off, bodies, zc, r_far, mom_s, mom_g, mom_c, delta, ti
             w[order[q]] += cb[q]
 
 
+@njit(cache=True)
+def body_multipoles(body_x, body_z, n_off, sigma, mu, s_off, mu_te, order, kc):
+    """Every body's BodyFarField (fastwake.body_far_field: centre of its bounding box, radius,
+    body_multipole's moments) in one call, the same operations: bodies stacked as in
+    :func:`cross_terms`. Returns zc (B,) complex, r_body (B,) m, mom_s, mom_g (B, order) and
+    mom_c (B, kc+1, kc+1) complex."""
+    B = n_off.shape[0] - 1
+    zc = np.empty(B, dtype=np.complex128)
+    r_body = np.empty(B)
+    mom_s = np.empty((B, order), dtype=np.complex128)
+    mom_g = np.empty((B, order), dtype=np.complex128)
+    mom_c = np.empty((B, kc + 1, kc + 1), dtype=np.complex128)
+    for i in range(B):
+        bx = body_x[n_off[i]:n_off[i + 1]]
+        bz = body_z[n_off[i]:n_off[i + 1]]
+        c = complex(0.5 * (bx.min() + bx.max()), 0.5 * (bz.min() + bz.max()))
+        r2 = 0.0
+        for k in range(bx.shape[0]):
+            dx = bx[k] - c.real
+            dz = bz[k] - c.imag
+            r2 = max(r2, dx * dx + dz * dz)
+        zc[i] = c
+        r_body[i] = math.sqrt(r2)
+        body_multipole(bx, bz, sigma[s_off[i]:s_off[i + 1]], mu[s_off[i]:s_off[i + 1]],
+                       mu_te[i], c, mom_s[i], mom_g[i], mom_c[i])
+    return zc, r_body, mom_s, mom_g, mom_c
+
+
 class TargetTree:
     """Order and target tree of one target set, as FastWake._evaluate builds them: the Morton
     order, or the given order for ``ordered`` (chain) targets."""
@@ -585,6 +617,9 @@ def _school_rollup_combined(sims, targets):
     """:func:`school_rollup` for three or more bodies: per target set the own wake as
     induced_velocity, every body's far field and tip in one compiled call, the other wakes in
     one more (module docstring)."""
+    out = _combined_compiled(sims, targets)
+    if out is not None:
+        return out
     M = len(sims)
     sings = [sim.last.singularities() for sim in sims]
     fast = [type(sim.wake_model) is FastWakeModel for sim in sims]
@@ -604,8 +639,6 @@ def _school_rollup_combined(sims, targets):
                  np.array([sings[i].tip_x for i in fb]), np.array([sings[i].tip_z for i in fb]),
                  np.array([tip_gamma[i] for i in fb]))
         row = {i: k for k, i in enumerate(fb)}
-    if all(fast) and _compiled_ok(evs, trees_fw, targets):
-        return _combined_compiled(sims, targets, sings, fast, evs, src, stack, fb)
     out = []
     for j, (px, pz) in enumerate(targets):
         n_t = px.shape[0]
@@ -665,25 +698,38 @@ def _compiled_ok(evs, trees_fw, targets):
     return get_num_threads() == 1 or all(px.shape[0] < fw0.parallel_min for px, _ in targets)
 
 
-def _combined_compiled(sims, targets, sings, fast, evs, src, stack, fb):
-    """:func:`_school_rollup_combined` in one :func:`cross_terms` call (the same operations in
-    the same order)."""
+def _combined_compiled(sims, targets):
+    """:func:`_school_rollup_combined` in two compiled calls (:func:`body_multipoles`,
+    :func:`cross_terms`: the same operations in the same order), or None where they do not
+    apply (:func:`_compiled_ok`)."""
+    if not all(type(sim.wake_model) is FastWakeModel for sim in sims):
+        return None
+    evs = [sim.wake_model.evaluator for sim in sims]
+    trees_fw = [fw for fw in evs if fw.n_nodes and not fw._direct()]
+    if not _compiled_ok(evs, trees_fw, targets):
+        return None
     M = len(sims)
+    sings = [sim.last.singularities() for sim in sims]
+    src = _SourceTrees(trees_fw)
     t_off = _offsets([px.shape[0] for px, _ in targets])
     u = np.zeros(int(t_off[-1]))
     w = np.zeros(int(t_off[-1]))
-    tx = np.concatenate([px for px, _ in targets])
-    tz = np.concatenate([pz for _, pz in targets])
     cat = np.concatenate
-    s_fb = [sings[i] for i in fb]
-    wake_of = np.array([src.index.get(id(fw), -1) if fw.n_nodes else -1 for fw in evs],
-                       dtype=np.int64)
-    fw0 = next(fw for fw in evs if fw.n_nodes and not fw._direct())
-    cross_terms(tx, tz, t_off, np.arange(len(fb), dtype=np.int64), *stack,
-                cat([s.body_x for s in s_fb]), cat([s.body_z for s in s_fb]),
-                _offsets([s.body_x.shape[0] for s in s_fb]), cat([s.sigma for s in s_fb]),
-                cat([s.mu for s in s_fb]), _offsets([s.mu.shape[0] for s in s_fb]),
-                np.array([s.mu_te for s in s_fb]), SOURCE_NEAR_FACTOR, wake_of,
+    bx, bz = cat([s.body_x for s in sings]), cat([s.body_z for s in sings])
+    n_off = _offsets([s.body_x.shape[0] for s in sings])
+    sigma, mu = cat([s.sigma for s in sings]), cat([s.mu for s in sings])
+    s_off = _offsets([s.mu.shape[0] for s in sings])
+    mu_te = np.array([s.mu_te for s in sings])
+    zc, r_body, mom_s, mom_g, mom_c = body_multipoles(bx, bz, n_off, sigma, mu, s_off, mu_te,
+                                                      FAR_ORDER, KC)
+    tip_gamma = np.array([sim.wake.tip_circulation(s.mu_te) for sim, s in zip(sims, sings)])
+    wake_of = np.array([src.index.get(id(fw), -1) for fw in evs], dtype=np.int64)
+    fw0 = trees_fw[0]
+    cross_terms(cat([px for px, _ in targets]), cat([pz for _, pz in targets]), t_off,
+                np.arange(M, dtype=np.int64), zc, 3.0 * r_body, mom_s, mom_g, mom_c,
+                np.array([sim.wake_model.delta for sim in sims]),
+                np.array([s.tip_x for s in sings]), np.array([s.tip_z for s in sings]),
+                tip_gamma, bx, bz, n_off, sigma, mu, s_off, mu_te, SOURCE_NEAR_FACTOR, wake_of,
                 fw0.target_leaf_size, src.wx, src.wz, src.gamma, src.node_off, src.n_nodes,
                 src.leaf, src.lvl_off, src.offsets, src.blk_off, src.cen, src.rad, src.mom,
                 src.theta, src.cutoff, src.delta, fw0.order, fw0._binom, u, w)
