@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from .kernels import influence_matrices
 from .school_kernels import (assemble_school, expansion_coefficients, gmres_expansion,
@@ -181,15 +182,14 @@ class CoupledSystem:
                      for j, e in enumerate(exps)]
         self._p = np.array(p, dtype=np.int64)
         self._den = den
+        self._qv = qv
+        self._d_inv, self._d_off = case["D_inv"], case["d_off"]
         self._g = np.zeros(k0 + M)
 
     def precondition(self, r):
         """Each body's own system solved: the block-diagonal inverse applied to r."""
         out = np.empty_like(r)
-        off = self.off
-        for i in range(self.M):
-            y = self.D_inv[i] @ r[off[i]:off[i + 1]]
-            out[off[i]:off[i + 1]] = y - self.q[i] * ((y[-1] - y[0]) / self.den[i])
+        block_precondition(r, self.off, self._d_inv, self._d_off, self._qv, self._den, out)
         return out
 
     def preconditioned(self, v):
@@ -247,6 +247,21 @@ class CoupledSystem:
             x = self.precondition(y)
         return [x[self.off[i]:self.off[i + 1]].copy() for i in range(self.M)]
 
+
+
+@njit(cache=True)
+def block_precondition(r, off, D_inv, d_off, q, den, out):
+    """out = P r, every body's own system with its Kutta condition solved
+    (:meth:`CoupledSystem.precondition`, one call): y_i = D_i^-1 r_i, then the
+    Sherman-Morrison correction y_i - q_i (y_N - y_1) / den_i. D_inv: flat inverses, body i's
+    (N_i, N_i) at d_off[i] (_case_arrays)."""
+    for i in range(off.shape[0] - 1):
+        a, b = off[i], off[i + 1]
+        n = b - a
+        y = np.dot(D_inv[d_off[i]:d_off[i] + n * n].reshape((n, n)), r[a:b])
+        c = (y[n - 1] - y[0]) / den[i]
+        for k in range(n):
+            out[a + k] = y[k] - q[a + k] * c
 
 
 def _case_arrays(expansions, sizes, cache):

@@ -373,14 +373,16 @@ def expansion_coefficients(v, off, H, h_off, p, col, omega, b, kutta, den, g):
         for c in range(nj):
             s += kutta[j, c] * v[o + c]
         g[k0 + j] = s / den[j]
+        r0 = h_off[j]
+        if nj == H.shape[1]:      # whole rows: one BLAS product (the order of sums aside)
+            hv = np.dot(H[r0:r0 + 2 * p[j]], v[o:o + nj])
+        else:
+            hv = np.zeros(2 * p[j])
+            for r in range(2 * p[j]):
+                for c in range(nj):
+                    hv[r] += H[r0 + r, c] * v[o + c]
         for n in range(p[j]):
-            r = h_off[j] + 2 * n
-            hr = 0.0
-            hi = 0.0
-            for c in range(nj):
-                hr += H[r, c] * v[o + c]
-                hi += H[r + 1, c] * v[o + c]
-            m = omega[h_off[j] // 2 + n] * (complex(hr, hi) - b[h_off[j] // 2 + n] * s)
+            m = omega[r0 // 2 + n] * (complex(hv[2 * n], hv[2 * n + 1]) - b[r0 // 2 + n] * s)
             g[col[j] + 2 * n] = m.real
             g[col[j] + 2 * n + 1] = m.imag
 

@@ -45,6 +45,7 @@ from .velocity import SOURCE_NEAR_FACTOR, FastWakeModel, induced_velocity
 # local expansions of the target tree collect every source wake before ONE downward pass.
 #: terms of each body's multipole (BodyFarField's default, the lone body's)
 FAR_ORDER = 18
+_SOA_CHUNK = 64   # targets per pass of _far_velocity_soa
 _STACK = 512   # as fastwake.wake_evaluator: about the target plus the source tree's depth
 
 
@@ -357,8 +358,8 @@ def cross_body_velocity(px, pz, sources, zc, r_far, mom_s, mom_g, mom_c, delta, 
     zi = np.empty(M)
     fu = np.empty(M)
     fw = np.empty(M)
-    sr = np.empty(7 * M)
-    si = np.empty(7 * M)
+    sr = np.empty(7 * min(M, _SOA_CHUNK))
+    si = np.empty(7 * min(M, _SOA_CHUNK))
     for k in range(S):
         b = sources[k]
         r2 = r_far[b] * r_far[b]
@@ -376,8 +377,12 @@ def cross_body_velocity(px, pz, sources, zc, r_far, mom_s, mom_g, mom_c, delta, 
             else:
                 near[k, n_near[k]] = i
                 n_near[k] += 1
-        _far_velocity_soa(zr[:nf], zi[:nf], sr, si, mom_s[b], mom_g[b], mom_c[b],
-                          delta[b] * delta[b], fu[:nf], fw[:nf])
+        # in chunks whose 14 scratch rows stay in the L1 cache (each target's terms are
+        # independent of the others': the same numbers)
+        for c0 in range(0, nf, _SOA_CHUNK):
+            c1 = min(c0 + _SOA_CHUNK, nf)
+            _far_velocity_soa(zr[c0:c1], zi[c0:c1], sr, si, mom_s[b], mom_g[b], mom_c[b],
+                              delta[b] * delta[b], fu[c0:c1], fw[c0:c1])
         for k in range(nf):
             out_u[idx[k]] += fu[k]
             out_w[idx[k]] += fw[k]
