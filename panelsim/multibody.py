@@ -6,8 +6,10 @@ factored D, free wake, wake model, doublet history). A step of the school:
 place every body -> push every wake's nodes out of every body -> TE panels -> the other
 bodies' free wakes as an onset flow u_ext (Gaussian-core vortices) -> sources
 sigma = n . (V - u_ext) -> one coupled solve of the (M N) Dirichlet system with every body's
-Kutta condition -> rollup velocities of every wake (all bodies, TE panels and wakes) ->
-d phi_ext / dt from the vortices' motion -> unsteady Bernoulli pressure and loads.
+Kutta condition -> rollup velocities of every wake (all bodies, TE panels and wakes; each
+body's doublets there carry the other wakes' potential on its surface, as the lone-body scheme
+would have them) -> d phi_ext / dt from the vortices' motion -> unsteady Bernoulli pressure
+and loads.
 
 Why the other wakes enter as an onset flow (docs/method.md §7): the potential of a doublet-panel
 wake jumps by mu across each panel, so a leader's wake panel passing between a follower's
@@ -214,9 +216,17 @@ class SchoolSimulation:
         outs = []
         for i, (sim, pose) in enumerate(zip(sims, poses)):
             mu = mus[i]
-            outs.append(StepOutput(loads=None, mu=mu, mu_te=float(mu[-1] - mu[0]), pose=pose,
-                                   sigma=sigmas[i], tip_x=tips[i][0], tip_z=tips[i][1],
-                                   pressure=None))
+            o = StepOutput(loads=None, mu=mu, mu_te=float(mu[-1] - mu[0]), pose=pose,
+                           sigma=sigmas[i], tip_x=tips[i][0], tip_z=tips[i][1], pressure=None)
+            if self._sources is not None:
+                # the rollup sees body i as the lone-body scheme would: the other wakes'
+                # potential on its surface in the doublets, sources n . V (docs/method.md §7)
+                ux, uz = u_ext[i]
+                phi = np.empty(mu.shape[0])
+                onset_surface_potential(pose.mx, pose.mz, ux, uz, phi)
+                o.rollup_mu = mu - phi
+                o.rollup_sigma = sigmas[i] + pose.nx * ux + pose.nz * uz
+            outs.append(o)
         for sim, o in zip(sims, outs):
             sim.last = o
         self._rates = self._rollup_velocities()
@@ -307,6 +317,35 @@ class SchoolSimulation:
             wk.shed(s.tip_x + u[-1] * dt, s.tip_z + w[-1] * dt, s.mu_te)
             sim.wake_model.freeze(wk, s.pose.te_x, s.pose.te_z)
 
+
+
+@njit(cache=True)
+def onset_surface_potential(mx, mz, ux, uz, phi):
+    """Potential of the onset flow along a body's surface, m^2/s, up to a constant: the line
+    integral of (ux, uz) along the panel midpoints from the TE's lower panel (trapezoidal rule),
+    minus the linear ramp in arc length that makes the two TE panels' values equal. No wake
+    vortex lies on the path, so the result is single-valued even when a wake runs through the
+    body; the ramp gives the TE vertex no vortex, as the Kutta condition does in the lone-body
+    scheme (it holds the small potential difference across the TE and the quadrature's closure
+    error).
+
+    Parameters
+    ----------
+    mx, mz : (N,) panel midpoints in contour order, m. ux, uz : (N,) onset flow there, m/s.
+    phi : (N,) out, m^2/s, phi[0] = phi[N-1] = 0.
+    """
+    n = mx.shape[0]
+    phi[0] = 0.0
+    arc = np.empty(n)
+    arc[0] = 0.0
+    for k in range(1, n):
+        dx = mx[k] - mx[k - 1]
+        dz = mz[k] - mz[k - 1]
+        phi[k] = phi[k - 1] + 0.5 * ((ux[k] + ux[k - 1]) * dx + (uz[k] + uz[k - 1]) * dz)
+        arc[k] = arc[k - 1] + np.sqrt(dx * dx + dz * dz)
+    closure = phi[n - 1]
+    for k in range(n):
+        phi[k] -= closure * arc[k] / arc[n - 1]
 
 
 @njit(cache=True)

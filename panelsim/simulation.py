@@ -36,10 +36,17 @@ class StepOutput:
     tip_z: float
     pressure: np.ndarray  # (N,) Pa
     moment: float = 0.0   # pressure moment about the pivot, nose up, N m/m (bem.pitching_moment)
+    # the doublets and sources the rollup sees where they differ from the solve's (a school body:
+    # the other wakes' potential carried by the doublets, as the lone-body scheme carries its own
+    # wake's; docs/method.md §7, The rollup)
+    rollup_mu: np.ndarray | None = None
+    rollup_sigma: np.ndarray | None = None
 
     def singularities(self) -> BodySingularities:
         """The body's sources, doublets and TE panel, for the induced velocity."""
-        return BodySingularities(self.pose.x, self.pose.z, self.sigma, self.mu, self.mu_te,
+        mu = self.mu if self.rollup_mu is None else self.rollup_mu
+        sigma = self.sigma if self.rollup_sigma is None else self.rollup_sigma
+        return BodySingularities(self.pose.x, self.pose.z, sigma, mu, self.mu_te,
                                  self.tip_x, self.tip_z)
 
 

@@ -3,6 +3,8 @@
 Small resolutions (N = 40, N_step = 40) keep the file to about a minute on one core; each
 tolerance says why it is what it is.
 """
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -89,15 +91,19 @@ def test_kelvin_whole_school(mirrored_pair):
     assert np.abs(total.values).max() < 1e-14 * scale
 
 
-def test_onset_flow_matches_panels_without_impingement(mirrored_pair):
+@pytest.mark.parametrize("N_step", [40, 80])
+def test_onset_flow_matches_panels_without_impingement(mirrored_pair, N_step):
     """Side by side nothing impinges: the other wake as Gaussian-core vortices in the source term
     (with its d phi/dt in the pressure) must give the loads of the doublet-panel potential in the
-    Dirichlet condition to < 1e-3 (measured 4e-4 in C_T, 1e-3 in C_P at N = 40, smaller at
-    N = 80)."""
-    panels = panelsim.simulate_school(
-        SchoolCase(bodies=[TOWED, SchoolMember(TOWED, z0=-1.0, mirror=True)]), external="panels")
+    Dirichlet condition to < 1e-3 (N = 40; measured C_T 4.5e-5 / 4.9e-4, C_P 6.6e-4 / 7.0e-4 at
+    N_step = 40 / 80). It holds because the rollup sees each body as the lone-body scheme does
+    (docs/method.md §7, The rollup): without that, C_P differed by 1.2e-3 at N_step = 80."""
+    case = TOWED if N_step == 40 else replace(TOWED, N_step=N_step)
+    school = SchoolCase(bodies=[case, SchoolMember(case, z0=-1.0, mirror=True)])
+    blobs = mirrored_pair if N_step == 40 else panelsim.simulate_school(school)
+    panels = panelsim.simulate_school(school, external="panels")
     for name in ("C_T", "C_P"):
-        a, b = float(mirrored_pair[name][0]), float(panels[name][0])
+        a, b = float(blobs[name][0]), float(panels[name][0])
         assert abs(a / b - 1.0) < 1e-3, name
 
 
