@@ -112,10 +112,10 @@ def test_onset_flow_matches_panels_for_a_wake_passing_close():
     towed at the self-propelled conditions k = 0.35) without crossing it, so the lone-body
     scheme (the wake's doublet-panel potential in the follower's Dirichlet condition) is valid
     there too. The follower's loads from the onset flow and its d phi/dt then agree with it:
-    per step to < 1.5 % of the thrust range (measured 0.66 % at N = 40, 0.39 % at 60, 0.31 %
+    per step to < 1.5 % of the thrust range (measured 0.65 % at N = 40, 0.40 % at 60, 0.31 %
     at 100: the two discretisations of a wake passing close converge together), cycle means to
-    < 1 % (0.2-0.4 %), while the follower's thrust is 1.35x the lone foil's: the wake's effect
-    is 100x larger than the disagreement."""
+    < 1 % (C_T 0.55 / 0.37 / 0.23 %, C_P 0.02-0.03 %), while the follower's thrust is 1.37x the
+    lone foil's: the wake's effect is 60x larger than the disagreement."""
     case = PrescribedCase(A_star=0.5, k=0.35, U=0.2, N=40, N_step=40, n_cycles=6)
     school = SchoolCase(bodies=[case, SchoolMember(case, x0=1.75, z0=1.0)])
     blobs = panelsim.simulate_school(school)
