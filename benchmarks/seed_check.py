@@ -6,17 +6,24 @@ numbers is checked with this script (docs/method.md §5).
 
     python benchmarks/seed_check.py                 # the default handful, full resolution
     python benchmarks/seed_check.py --json out.json # also store the numbers
+
+BLAS runs on one thread, as in the workflow's jobs (workflow/rules/simulate.smk): a threaded
+BLAS sums in another order, which moves the scalars by up to ~1e-7 and hides a real change.
 """
 import argparse
 import json
+import os
 import time
 
-import xarray as xr
-import yaml
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from panelsim import simulate
-from panelsim.cases import case_table, swimmer_case
-from panelsim.config import effective_config
+import xarray as xr  # noqa: E402  (after the BLAS thread setting)
+import yaml  # noqa: E402
+
+from panelsim import simulate  # noqa: E402
+from panelsim.cases import case_table, swimmer_case  # noqa: E402
+from panelsim.config import effective_config  # noqa: E402
 
 DEFAULT_CASES = ["Li0.080_f1.00_DC0.50_A0.50", "Li0.040_f1.00_DC1.00_A0.70",
                  "Li0.040_f1.00_DC0.20_A0.70", "Li0.400_f0.60_DC1.00_A0.30"]
