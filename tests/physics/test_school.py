@@ -3,6 +3,8 @@
 Small resolutions (N = 40, N_step = 40) keep the file to about a minute on one core; each
 tolerance says why it is what it is.
 """
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -89,15 +91,19 @@ def test_kelvin_whole_school(mirrored_pair):
     assert np.abs(total.values).max() < 1e-14 * scale
 
 
-def test_onset_flow_matches_panels_without_impingement(mirrored_pair):
+@pytest.mark.parametrize("N_step", [40, 80])
+def test_onset_flow_matches_panels_without_impingement(mirrored_pair, N_step):
     """Side by side nothing impinges: the other wake as Gaussian-core vortices in the source term
     (with its d phi/dt in the pressure) must give the loads of the doublet-panel potential in the
-    Dirichlet condition to < 1e-3 (measured 4e-4 in C_T, 1e-3 in C_P at N = 40, smaller at
-    N = 80)."""
-    panels = panelsim.simulate_school(
-        SchoolCase(bodies=[TOWED, SchoolMember(TOWED, z0=-1.0, mirror=True)]), external="panels")
+    Dirichlet condition to < 1e-3 (N = 40; measured C_T 4.5e-5 / 4.9e-4, C_P 6.6e-4 / 7.0e-4 at
+    N_step = 40 / 80). It holds because the rollup sees each body as the lone-body scheme does
+    (docs/method.md §7, The rollup): without that, C_P differed by 1.2e-3 at N_step = 80."""
+    case = TOWED if N_step == 40 else replace(TOWED, N_step=N_step)
+    school = SchoolCase(bodies=[case, SchoolMember(case, z0=-1.0, mirror=True)])
+    blobs = mirrored_pair if N_step == 40 else panelsim.simulate_school(school)
+    panels = panelsim.simulate_school(school, external="panels")
     for name in ("C_T", "C_P"):
-        a, b = float(mirrored_pair[name][0]), float(panels[name][0])
+        a, b = float(blobs[name][0]), float(panels[name][0])
         assert abs(a / b - 1.0) < 1e-3, name
 
 
@@ -106,10 +112,10 @@ def test_onset_flow_matches_panels_for_a_wake_passing_close():
     towed at the self-propelled conditions k = 0.35) without crossing it, so the lone-body
     scheme (the wake's doublet-panel potential in the follower's Dirichlet condition) is valid
     there too. The follower's loads from the onset flow and its d phi/dt then agree with it:
-    per step to < 1.5 % of the thrust range (measured 0.66 % at N = 40, 0.39 % at 60, 0.31 %
+    per step to < 1.5 % of the thrust range (measured 0.65 % at N = 40, 0.40 % at 60, 0.31 %
     at 100: the two discretisations of a wake passing close converge together), cycle means to
-    < 1 % (0.2-0.4 %), while the follower's thrust is 1.35x the lone foil's: the wake's effect
-    is 100x larger than the disagreement."""
+    < 1 % (C_T 0.55 / 0.37 / 0.23 %, C_P 0.02-0.03 %), while the follower's thrust is 1.37x the
+    lone foil's: the wake's effect is 60x larger than the disagreement."""
     case = PrescribedCase(A_star=0.5, k=0.35, U=0.2, N=40, N_step=40, n_cycles=6)
     school = SchoolCase(bodies=[case, SchoolMember(case, x0=1.75, z0=1.0)])
     blobs = panelsim.simulate_school(school)
