@@ -168,8 +168,9 @@ def cross_wake_velocity(px, pz, t_start, t_end, t_child, t_cen, t_rad, subroots,
     For each source s this is what ``fastwake.tree_evaluate_serial(..., potential=False)`` adds
     (the same cell pairs are expanded, the same leaf pairs summed exactly), except that the
     local expansions of all sources are summed in the target cells and shifted to the leaves
-    once. One source gives tree_evaluate_serial's numbers (the same operations); several differ
-    from the sum of separate evaluations by round-off only.
+    once, and the exact leaf pairs take two targets at a time (:func:`_p2p_velocity_paired`).
+    One source gives tree_evaluate_serial's numbers to round-off (~1 ulp per leaf pair);
+    several differ from the sum of separate evaluations by round-off only.
 
     Parameters
     ----------

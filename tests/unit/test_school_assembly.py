@@ -225,3 +225,19 @@ def test_a_body_not_rigidly_placed_is_expanded_as_placed():
             phi += S @ sigma[j]
             size += np.abs(S) @ np.abs(sigma[j])
         assert np.abs(s.phi_sources[off[i]:off[i + 1]] - phi).max() < 1e-12 * size.max()
+
+
+@pytest.mark.parametrize("placements", PLACEMENTS)
+def test_preconditioner_is_each_bodys_own_solve(placements):
+    """CoupledSystem.precondition (coupled_solve.block_precondition, one call) as the per-body
+    numpy code: y_i = D_i^-1 r_i, then y_i - q_i (y_N - y_1) / den_i. 1e-14 of the largest
+    entry (the same products; the BLAS may sum the 150 terms in another order)."""
+    exps = [BodyExpansion(BODY.section.x, BODY.section.z, D_INV) for _ in placements]
+    poses, sigma, te = _inputs(placements)
+    s = _system(exps, poses, sigma, te)
+    r = np.cos(np.arange(s.off[-1]) * 0.37)
+    got = s.precondition(r)
+    for i in range(s.M):
+        y = D_INV @ r[s.off[i]:s.off[i + 1]]
+        ref = y - s.q[i] * ((y[-1] - y[0]) / s.den[i])
+        assert np.abs(got[s.off[i]:s.off[i + 1]] - ref).max() < 1e-14 * np.abs(ref).max()
