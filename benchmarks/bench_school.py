@@ -20,7 +20,11 @@ round times all configurations (alternating their order) and the summary gives t
 over the rounds of each time and of each round's ratios, with their range.
 
 BLAS runs single-threaded (OPENBLAS_NUM_THREADS=1 unless set): on a shared 2-core machine a
-threaded 600^2 LU took 126 ms against 5.5 ms on one thread.
+threaded 600^2 LU took 126 ms against 5.5 ms on one thread. Numba runs on one thread too
+(NUMBA_NUM_THREADS=1 unless set), as every case of the workflow does (its rules have
+threads: 1): with two, the lone Simulation's parallel kernels (the body's exact panel sums at
+the wake nodes near it) take the second core, 0.75 against 0.95 ms per step here, while the
+school's compiled calls run on one; NUMBA_NUM_THREADS=2 measures that setting.
 """
 import os
 import sys
@@ -28,8 +32,10 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402  (after the BLAS thread setting)
+from numba import get_num_threads  # noqa: E402
 
 from panelsim import PrescribedCase, SchoolMember  # noqa: E402
 from panelsim.case_gait import case_gait, case_section  # noqa: E402
@@ -74,7 +80,7 @@ def main(argv):
     run(1, 40, 5, 2)                       # compile
     configs = ("lone", 1, 2, 4)
     print(f"N = {N}, wake nodes per body = {warm}, timed steps = {steps}, rounds = {rounds}, "
-          f"bodies {spacing:g} c apart")
+          f"bodies {spacing:g} c apart, numba threads = {get_num_threads()}")
     print("ms / step, the median of a round's timed steps; 1 = a school of one body (the school "
           "path), lone = the lone Simulation (the path of simulate and of a one-body school)")
     print("| round | lone | 1 body | 2 | 4 | 4 / 1 body | 4 / lone |")

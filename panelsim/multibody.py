@@ -27,8 +27,10 @@ Where the pair terms are computed (docs/method.md §7, Coupled solve and Cost):
   pairs in one compiled call each, sharing one plan of the sources per step, far vortices
   through a local expansion about each body (Greengard & Rokhlin 1987), the near ones with the
   Gaussian core;
-* the rollup (panelsim.school_rollup): velocity.induced_velocity for every pair, bit for bit,
-  with each body's multipole and each target set's tree made once per step.
+* the rollup (panelsim.school_rollup): two bodies, velocity.induced_velocity for every pair,
+  bit for bit, with each body's multipole and each target set's tree made once per step; three
+  or more, the bodies' terms in one compiled call and every wake on every wake in one mutual
+  dual-tree traversal (panelsim.school_wakes: each pair of wakes once for both directions).
 """
 from __future__ import annotations
 
@@ -45,7 +47,7 @@ from .geometry import points_inside
 from .coupled_solve import BodyExpansion, CoupledSystem
 from .kernels import TWO_PI
 from .school_kernels import onset_apply, onset_plan, shed_panel_rates
-from .school_rollup import school_rollup
+from .school_rollup import rollup_targets, school_rollup
 from .simulation import Simulation, StepOutput
 from .wake import push_out_of_body
 
@@ -235,17 +237,10 @@ class SchoolSimulation:
 
     def _rollup_velocities(self):
         """Velocity of every active wake node and TE-panel tip (chain order), induced by all
-        bodies, TE panels and wakes: list of (u, w) per body."""
+        bodies, TE panels and wakes: list of (first active node, u, w) per body."""
         sims = self.sims
-        targets = []
-        for sim in sims:
-            w, s = sim.wake, sim.last
-            a = w.n_frozen if sim.numerics.rollup else w.n
-            targets.append((np.concatenate([w.x[a:w.n], [s.tip_x]]),
-                            np.concatenate([w.z[a:w.n], [s.tip_z]]), a))
-        # the pair terms with the per-body and per-target-set work shared (bit for bit the sum
-        # of velocity.induced_velocity over the bodies)
-        vel = school_rollup(sims, [t[:2] for t in targets])
+        targets = rollup_targets(sims)
+        vel = school_rollup(sims, [t[:2] for t in targets], first=[t[2] for t in targets])
         for j, sim in enumerate(sims):
             if not sim.numerics.rollup:
                 vel[j][0][:] = 0.0

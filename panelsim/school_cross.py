@@ -1,12 +1,12 @@
-"""Compiled kernels of the school's rollup cross terms (docs/method.md §7), used by
+"""Compiled kernels of the school's rollup: the bodies' terms (docs/method.md §7), used by
 panelsim.school_rollup for three or more bodies.
 
-cross_wake_velocity: fastwake's dual-tree traversal of several source wakes against one Morton
-target tree, into one set of local expansions shifted down once. cross_body_velocity: every
-body's multipole series (fastwake.body_far_field) vectorised over the targets, and its TE-panel
-tip. cross_terms: a whole step of the combined rollup (own wake, bodies, other wakes, every
-target set) in one call. Same series, cell pairs and exact leaf pairs as the per-pair path, so
-the numbers differ from it by round-off only. Lengths in m, velocities in m/s.
+cross_body_velocity: every body's multipole series (fastwake.body_far_field) vectorised over
+the targets, and its TE-panel tip. school_body_velocity: every body's far field, tip and exact
+near-field panel sums at every target set of a step in one call. body_multipoles: every body's
+far-field moments in one call. Same series and kernels as the per-pair path (BodyFarField,
+kernels.body_induced_velocity), so the numbers differ from it by round-off only. The wakes'
+terms are panelsim.school_wakes. Lengths in m, velocities in m/s.
 """
 from __future__ import annotations
 
@@ -15,196 +15,13 @@ import math
 import numpy as np
 from numba import njit
 
-from .fastwake import build_target_tree, morton_order, target_subroots, tree_evaluate_serial
 from .fastwake.body_far_field import body_multipole
-from .fastwake.tree import _HOT, TWO_PI, _horner, _l2l, _m2l, root_level
-from .fastwake.wake_evaluator import _p2p_velocity
+from .fastwake.tree import _HOT, TWO_PI
 from .kernels import body_induced_velocity
 
-# ---------------------------------------------------------------------------- rollup cross terms
-# The other wakes and bodies at one wake's nodes (docs/method.md §7): the
-# same dual-tree decisions and kernels as fastwake.tree_evaluate_serial and
-# fastwake.body_far_velocity for every source, in one compiled call per target set, so that the
-# local expansions of the target tree collect every source wake before ONE downward pass.
 #: terms of each body's multipole (BodyFarField's default, the lone body's)
 FAR_ORDER = 18
 _SOA_CHUNK = 64   # targets per pass of _far_velocity_soa
-_STACK = 512   # as fastwake.wake_evaluator: about the target plus the source tree's depth
-
-
-@njit(**_HOT)
-def _p2p_velocity_paired(px, pz, i0, i1, wx, wz, gamma, s0, s1, d2, out_u, out_w):
-    """fastwake's exact leaf-pair sum (_p2p_velocity: the Krasny-blob velocity of nodes
-    s0..s1-1 added at targets i0..i1-1) with the targets taken two at a time and one division
-    for both: 1/a = b/(ab), 1/b = a/(ab). The division bounds that loop (one per pair); this
-    one costs ~25 % less and differs by round-off only (~1 ulp more per pair). a, b >= delta^2,
-    so ab cannot underflow for any core the code allows."""
-    sx = wx[s0:s1]
-    sz = wz[s0:s1]
-    sg = gamma[s0:s1]
-    m = sx.shape[0]
-    i = i0
-    while i + 1 < i1:
-        xa = px[i]
-        za = pz[i]
-        xb = px[i + 1]
-        zb = pz[i + 1]
-        ua = 0.0
-        wa = 0.0
-        ub = 0.0
-        wb = 0.0
-        for j in range(m):
-            dxa = xa - sx[j]
-            dza = za - sz[j]
-            dxb = xb - sx[j]
-            dzb = zb - sz[j]
-            ra = dxa * dxa + dza * dza + d2
-            rb = dxb * dxb + dzb * dzb + d2
-            r = sg[j] / (ra * rb)
-            ca = rb * r
-            cb = ra * r
-            ua -= ca * dza
-            wa += ca * dxa
-            ub -= cb * dzb
-            wb += cb * dxb
-        out_u[i] += ua / TWO_PI
-        out_w[i] += wa / TWO_PI
-        out_u[i + 1] += ub / TWO_PI
-        out_w[i + 1] += wb / TWO_PI
-        i += 2
-    if i < i1:
-        _p2p_velocity(px, pz, i, i1, wx, wz, gamma, s0, s1, d2, out_u, out_w)
-
-
-@njit(**_HOT)
-def _traverse_velocity(root, px, pz, t_start, t_end, t_child, t_cen, t_rad, wx, wz, gamma,
-                       n, leaf, offsets, s_cen, s_rad, mom, p, theta, cutoff, d2, binom, cs,
-                       loc, has_loc, out_u, out_w):
-    """The velocity traversal of fastwake's _evaluate_subtree (one target subtree against one
-    source tree): M2L into loc where (r_T + r_S) < theta d and d - (r_T + r_S) >= cutoff,
-    exact Krasny P2P at leaf pairs; the downward pass is left to :func:`_downward`."""
-    stT = np.empty(_STACK, dtype=np.int64)
-    stL = np.empty(_STACK, dtype=np.int64)
-    stK = np.empty(_STACK, dtype=np.int64)
-    stT[0] = root
-    stL[0] = root_level(n, leaf)
-    stK[0] = 0
-    top = 1
-    while top > 0:
-        top -= 1
-        T = stT[top]
-        l = stL[top]
-        k = stK[top]
-        s0 = k * (leaf << l)
-        if s0 >= n or t_end[T] <= t_start[T]:
-            continue
-        b = offsets[l] + k
-        dz = t_cen[T] - s_cen[b]
-        d = abs(dz)
-        rr = t_rad[T] + s_rad[b]
-        if rr < theta * d and d - rr >= cutoff:
-            _m2l(mom[b], False, dz, p, binom, cs, loc[T])
-            has_loc[T] = True
-            continue
-        t_leaf = t_child[T] < 0
-        if l == 0:
-            if t_leaf:
-                _p2p_velocity_paired(px, pz, t_start[T], t_end[T], wx, wz, gamma, s0,
-                                     min(s0 + leaf, n), d2, out_u, out_w)
-                continue
-            split_target = True
-        else:
-            split_target = (not t_leaf) and t_rad[T] > s_rad[b]
-        if split_target:
-            c = t_child[T]
-            stT[top] = c
-            stL[top] = l
-            stK[top] = k
-            stT[top + 1] = c + 1
-            stL[top + 1] = l
-            stK[top + 1] = k
-        else:
-            stT[top] = T
-            stL[top] = l - 1
-            stK[top] = 2 * k
-            stT[top + 1] = T
-            stL[top + 1] = l - 1
-            stK[top + 1] = 2 * k + 1
-        top += 2
-
-
-@njit(**_HOT)
-def _downward(root, px, pz, t_start, t_end, t_child, t_cen, cs, loc, has_loc, out_u, out_w):
-    """fastwake's downward pass: L2L to the leaves of the subtree, L2P at their targets."""
-    st = np.empty(_STACK, dtype=np.int64)
-    st[0] = root
-    top = 1
-    while top > 0:
-        top -= 1
-        T = st[top]
-        c = t_child[T]
-        if c >= 0:
-            if has_loc[T]:
-                for cc in range(c, c + 2):
-                    _l2l(loc[T], t_cen[cc] - t_cen[T], cs, loc[cc])
-                    has_loc[cc] = True
-            st[top] = c
-            st[top + 1] = c + 1
-            top += 2
-        elif has_loc[T]:
-            zT = t_cen[T]
-            for i in range(t_start[T], t_end[T]):
-                v = _horner(loc[T], complex(px[i], pz[i]) - zT)
-                out_u[i] += v.imag / TWO_PI
-                out_w[i] += v.real / TWO_PI
-
-
-@njit(cache=True)
-def cross_wake_velocity(px, pz, t_start, t_end, t_child, t_cen, t_rad, subroots, sources,
-                        wx, wz, gamma, node_off, n_nodes, leaf, lvl_off, offsets, blk_off, s_cen,
-                        s_rad, mom, theta, cutoff, delta, p, binom, out_u, out_w):
-    """ADD the Krasny-blob velocity of several fast-wake source trees at one target set.
-
-    For each source s this is what ``fastwake.tree_evaluate_serial(..., potential=False)`` adds
-    (the same cell pairs are expanded, the same leaf pairs summed exactly), except that the
-    local expansions of all sources are summed in the target cells and shifted to the leaves
-    once, and the exact leaf pairs take two targets at a time (:func:`_p2p_velocity_paired`).
-    One source gives tree_evaluate_serial's numbers to round-off (~1 ulp per leaf pair);
-    several differ from the sum of separate evaluations by round-off only.
-
-    Parameters
-    ----------
-    px, pz : (M,) targets in tree order, m; t_start .. t_rad, subroots : the target tree
-        (fastwake.build_target_tree, target_subroots).
-    sources : (S_used,) int64, the sources to evaluate, in this order (indices s below).
-    wx, wz, gamma : source nodes (m) and circulations (m^2/s) of all sources, concatenated;
-        node_off (S+1,) int64 where source s starts; n_nodes (S,) int64 its node count.
-    leaf : (S,) int64 nodes per leaf block; lvl_off (S+1,) int64 where source s's level
-        offsets (fastwake.block_layout) start in ``offsets``; blk_off (S+1,) int64 where its
-        blocks start in s_cen (complex centres), s_rad (radii, m) and mom ((n_blocks, >= p+1)
-        complex velocity moments).
-    theta, cutoff, delta : (S,) opening criterion, near cutoff (m) and Krasny core (m).
-    p : number of expansion terms (every source's). binom : binomial table of size >= 2p.
-    out_u, out_w : (M,) float64, ADDed in tree order.
-    """
-    n_cells = t_start.shape[0]
-    loc = np.zeros((n_cells, p), dtype=np.complex128)
-    has_loc = np.zeros(n_cells, dtype=np.bool_)
-    cs = np.empty(p, dtype=np.complex128)
-    for s in sources:
-        n = n_nodes[s]
-        a = node_off[s]
-        b0 = blk_off[s]
-        b1 = blk_off[s + 1]
-        for si in range(subroots.shape[0]):
-            _traverse_velocity(subroots[si], px, pz, t_start, t_end, t_child, t_cen, t_rad,
-                               wx[a:a + n], wz[a:a + n], gamma[a:a + n], n, leaf[s],
-                               offsets[lvl_off[s]:lvl_off[s + 1]], s_cen[b0:b1], s_rad[b0:b1],
-                               mom[b0:b1], p, theta[s], cutoff[s], delta[s] * delta[s], binom,
-                               cs, loc, has_loc, out_u, out_w)
-    for si in range(subroots.shape[0]):
-        _downward(subroots[si], px, pz, t_start, t_end, t_child, t_cen, cs, loc, has_loc,
-                  out_u, out_w)
 
 
 @njit(**_HOT)
@@ -383,108 +200,59 @@ def cross_body_velocity(px, pz, sources, zc, r_far, mom_s, mom_g, mom_c, delta, 
 
 
 @njit(cache=True)
-def cross_terms(tx, tz, t_off, bodies, zc, r_far, mom_s, mom_g, mom_c, delta, tip_x, tip_z,
-                tip_gamma, body_x, body_z, n_off, sigma, mu, s_off, mu_te, near_factor,
-                wake_of, leaf_t, src_wx, src_wz, src_gamma, node_off, n_nodes, leaf, lvl_off,
-                offsets, blk_off, s_cen, s_rad, s_mom, theta, cutoff, w_delta, p, binom,
-                out_u, out_w):
-    """ADD, at every target set of the school, what :func:`_school_rollup_combined` adds, in
-    its order: the own wake (tree_evaluate_serial on the set's chain-order tree, as
-    FastWake.velocity with ordered=True), every fast body's far field and tip
-    (:func:`cross_body_velocity`), its exact panel sums at the targets within its far-field
-    radius (kernels.body_induced_velocity), then every OTHER fast wake's tree on the set's
-    Morton target tree (:func:`cross_wake_velocity`). One call per step instead of about ten
-    per target set: the same operations in the same order, so the same numbers.
+def school_body_velocity(tx, tz, t_off, bodies, zc, r_far, mom_s, mom_g, mom_c, delta, tip_x,
+                         tip_z, tip_gamma, body_x, body_z, n_off, sigma, mu, s_off, mu_te,
+                         near_factor, out_u, out_w):
+    """ADD, at every target set of the school, the velocity of every fast body and its TE-panel
+    tip: its far field and tip (:func:`cross_body_velocity`), then its exact panel sums at the
+    targets within its far-field radius (kernels.body_induced_velocity), in body order. One
+    call per step instead of one per pair: the same operations, so the per-pair numbers to
+    round-off.
 
     Parameters
     ----------
     tx, tz : stacked target sets (set j: t_off[j]:t_off[j+1]), m; out_u, out_w : the same
         layout, ADDed. bodies : (S,) int64 rows of the fast bodies in the stacked body arrays
         (zc .. tip_gamma as for cross_body_velocity; body_x, body_z at n_off, sigma, mu at
-        s_off, mu_te : (B,) their singularities; near_factor as kernels'). wake_of : (M,) int64
-        source index (in the _SourceTrees layout src_wx .. w_delta) of body j's wake, -1 if it
-        has no source tree. leaf_t : target leaf size; p, binom : expansion order and table.
+        s_off, mu_te : (B,) their singularities; near_factor as kernels').
     """
     M = t_off.shape[0] - 1
     S = bodies.shape[0]
+    if S == 0:
+        return
     for j in range(M):
         a, b = t_off[j], t_off[j + 1]
-        n_t = b - a
-        if n_t == 0:
+        if b == a:
             continue
         px = tx[a:b]
         pz = tz[a:b]
         u = out_u[a:b]
         w = out_w[a:b]
-        s = wake_of[j]
-        if s >= 0:     # the own wake: FastWake.velocity(..., ordered=True), the same call
-            start, end, child, cen, rad = build_target_tree(px, pz, leaf_t)
-            oa = np.zeros(n_t)
-            ob = np.zeros(n_t)
-            n0, n1 = node_off[s], node_off[s] + n_nodes[s]
-            tree_evaluate_serial(px, pz, start, end, child, cen, rad, target_subroots(child, 1),
-                                 src_wx[n0:n1], src_wz[n0:n1], src_gamma[n0:n1],
-                                 src_gamma[n0:n1], n_nodes[s], leaf[s],
-                                 offsets[lvl_off[s]:lvl_off[s + 1]],
-                                 s_cen[blk_off[s]:blk_off[s + 1]],
-                                 s_rad[blk_off[s]:blk_off[s + 1]],
-                                 s_mom[blk_off[s]:blk_off[s + 1]], False, p, theta[s],
-                                 cutoff[s], w_delta[s], binom, oa, ob)
-            for q in range(n_t):
-                u[q] += oa[q]
-                w[q] += ob[q]
-        if S:
-            near, n_near = cross_body_velocity(px, pz, bodies, zc, r_far, mom_s, mom_g, mom_c,
-                                               delta, tip_x, tip_z, tip_gamma, u, w)
-            for k in range(S):
-                nk = n_near[k]
-                if nk:
-                    i = bodies[k]
-                    idx = near[k, :nk]
-                    un = np.zeros(nk)
-                    wn = np.zeros(nk)
-                    body_induced_velocity(px[idx], pz[idx], body_x[n_off[i]:n_off[i + 1]],
-                                          body_z[n_off[i]:n_off[i + 1]],
-                                          sigma[s_off[i]:s_off[i + 1]],
-                                          mu[s_off[i]:s_off[i + 1]], mu_te[i], delta[i],
-                                          near_factor, un, wn)
-                    for q in range(nk):
-                        u[idx[q]] += un[q]
-                        w[idx[q]] += wn[q]
-        n_src = 0
-        for i in range(M):
-            if i != j and wake_of[i] >= 0:
-                n_src += 1
-        if n_src == 0:
-            continue
-        sources = np.empty(n_src, dtype=np.int64)
-        n_src = 0
-        for i in range(M):
-            if i != j and wake_of[i] >= 0:
-                sources[n_src] = wake_of[i]
-                n_src += 1
-        order = morton_order(px, pz)
-        qx = px[order]
-        qz = pz[order]
-        start, end, child, cen, rad = build_target_tree(qx, qz, leaf_t)
-        subroots = target_subroots(child, 1)
-        ca = np.zeros(n_t)
-        cb = np.zeros(n_t)
-        cross_wake_velocity(qx, qz, start, end, child, cen, rad, subroots, sources, src_wx,
-                            src_wz, src_gamma, node_off, n_nodes, leaf, lvl_off, offsets,
-                            blk_off, s_cen, s_rad, s_mom, theta, cutoff, w_delta, p, binom,
-                            ca, cb)
-        for q in range(n_t):
-            u[order[q]] += ca[q]
-            w[order[q]] += cb[q]
+        near, n_near = cross_body_velocity(px, pz, bodies, zc, r_far, mom_s, mom_g, mom_c,
+                                           delta, tip_x, tip_z, tip_gamma, u, w)
+        for k in range(S):
+            nk = n_near[k]
+            if nk:
+                i = bodies[k]
+                idx = near[k, :nk]
+                un = np.zeros(nk)
+                wn = np.zeros(nk)
+                body_induced_velocity(px[idx], pz[idx], body_x[n_off[i]:n_off[i + 1]],
+                                      body_z[n_off[i]:n_off[i + 1]],
+                                      sigma[s_off[i]:s_off[i + 1]],
+                                      mu[s_off[i]:s_off[i + 1]], mu_te[i], delta[i],
+                                      near_factor, un, wn)
+                for q in range(nk):
+                    u[idx[q]] += un[q]
+                    w[idx[q]] += wn[q]
 
 
 @njit(cache=True)
 def body_multipoles(body_x, body_z, n_off, sigma, mu, s_off, mu_te, order, kc):
     """Every body's BodyFarField (fastwake.body_far_field: centre of its bounding box, radius,
     body_multipole's moments) in one call, the same operations: bodies stacked as in
-    :func:`cross_terms`. Returns zc (B,) complex, r_body (B,) m, mom_s, mom_g (B, order) and
-    mom_c (B, kc+1, kc+1) complex."""
+    :func:`school_body_velocity`. Returns zc (B,) complex, r_body (B,) m, mom_s, mom_g
+    (B, order) and mom_c (B, kc+1, kc+1) complex."""
     B = n_off.shape[0] - 1
     zc = np.empty(B, dtype=np.complex128)
     r_body = np.empty(B)

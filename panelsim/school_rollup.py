@@ -12,17 +12,19 @@ what does not depend on the pair is computed once per step instead of once per p
 The same kernels then run on the same inputs in the same order, so the numbers are those of
 induced_velocity (the direct wake model goes through induced_velocity itself).
 
-With three or more bodies (:func:`school_rollup` with ``combine``), every target set's terms
-go through compiled calls (panelsim.school_cross) instead of one evaluation per pair:
-cross_body_velocity (every body's multipole series, vectorised over the targets beyond its
-far-field radius, and its TE-panel tip; the nearer targets get kernels.body_induced_velocity as
-before) and cross_wake_velocity (every OTHER fast wake's source tree against the set's one
-Morton target tree, the local expansions of all of them shifted down once, the exact leaf pairs
-two targets at a time). The same series, cell pairs and exact leaf pairs as per pair, so the
-result differs from the per-pair sum by round-off only; the own wake is evaluated exactly as
-before. When every wake is a fast wake with a source tree (the usual case) the whole step is
-two calls, school_cross.body_multipoles and school_cross.cross_terms. Two bodies keep the
-per-pair path bit for bit (one other body: nothing to combine).
+With three or more bodies (:func:`school_rollup` with ``combine``) the step goes through
+three compiled calls instead of one evaluation per pair, when every wake is a fast wake with a
+source tree (the usual case; else the per-set loop of :func:`_school_rollup_combined`):
+* school_cross.body_multipoles and school_cross.school_body_velocity: every body's multipole
+  series (vectorised over the targets beyond its far-field radius), its TE-panel tip and its
+  exact panel sums at the nearer targets, at every target set: the per-pair numbers to
+  round-off;
+* school_wakes.school_wake_velocity: every wake on every wake (its own included) in one mutual
+  dual-tree traversal over the wakes' chain trees. One traversal serves both directions of a
+  pair, so each exact leaf pair's distances are computed once for the two wakes; its error is
+  the fast wake's (the same expansions, acceptance rule and exact kernel), only the cells
+  differ, so it differs from the per-pair sum at that level (~1e-4), not by round-off.
+Two bodies keep the per-pair path bit for bit (the lone body's own-wake terms).
 Lengths in m, velocities in m/s.
 """
 from __future__ import annotations
@@ -34,8 +36,8 @@ from .fastwake import build_target_tree, morton_order, target_subroots, tree_eva
 from .fastwake import tree_evaluate_serial
 from .fastwake.body_far_field import KC, BodyFarField
 from .kernels import blob_velocity, body_induced_velocity
-from .school_cross import (FAR_ORDER, body_multipoles, cross_body_velocity, cross_terms,
-                           cross_wake_velocity)
+from .school_cross import FAR_ORDER, body_multipoles, cross_body_velocity, school_body_velocity
+from .school_wakes import school_wake_velocity
 from .velocity import SOURCE_NEAR_FACTOR, FastWakeModel, induced_velocity
 
 
@@ -104,29 +106,6 @@ class _SourceTrees:
         self.delta = np.array([fw.delta for fw in fws])
 
 
-def _cross_wakes(src, fws, px, pz, trees, out_u, out_w):
-    """ADD the velocity of the fast wakes ``fws`` (tree evaluators in ``src``, one order and
-    target leaf size) at targets: the sum of FastWake.velocity(..., ordered=False) to round-off.
-    (The own wake's chain-order tree would save the Morton tree, but its elongated cells gave
-    a slightly larger error against the direct sums for the other wakes: 1.8e-3 against 1.5e-3
-    relative rms on the synthetic school of tests/unit/test_school_cross_terms.py.)"""
-    fw0 = fws[0]
-    key = (fw0.target_leaf_size, fw0.parallel_min, False)
-    if key not in trees:
-        trees[key] = TargetTree(px, pz, *key)
-    t = trees[key]
-    start, end, child, cen, rad = t.tree
-    a = np.zeros(px.shape[0])
-    b = np.zeros(px.shape[0])
-    cross_wake_velocity(
-        t.qx, t.qz, start, end, child, cen, rad, t.subroots,
-        np.array([src.index[id(fw)] for fw in fws], dtype=np.int64), src.wx, src.wz, src.gamma,
-        src.node_off, src.n_nodes, src.leaf, src.lvl_off, src.offsets, src.blk_off, src.cen,
-        src.rad, src.mom, src.theta, src.cutoff, src.delta, fw0.order, fw0._binom, a, b)
-    out_u[t.order] += a
-    out_w[t.order] += b
-
-
 def _offsets(sizes):
     out = [0]
     for k in sizes:
@@ -134,11 +113,22 @@ def _offsets(sizes):
     return np.array(out, dtype=np.int64)
 
 
-def _school_rollup_combined(sims, targets):
-    """:func:`school_rollup` for three or more bodies: per target set the own wake as
-    induced_velocity, every body's far field and tip in one compiled call, the other wakes in
-    one more (module docstring)."""
-    out = _combined_compiled(sims, targets)
+def rollup_targets(sims):
+    """Every body's rollup targets: its active wake nodes (from the first unfrozen one; none
+    without rollup) and its TE-panel tip, in chain order. Returns a list of (px, pz, first)."""
+    out = []
+    for sim in sims:
+        w, s = sim.wake, sim.last
+        a = w.n_frozen if sim.numerics.rollup else w.n
+        out.append((np.append(w.x[a:w.n], s.tip_x), np.append(w.z[a:w.n], s.tip_z), a))
+    return out
+
+
+def _school_rollup_combined(sims, targets, first):
+    """:func:`school_rollup` for three or more bodies: every body's far field and tip at a
+    target set in one compiled call; the wakes in one mutual traversal where it applies
+    (:func:`_combined_compiled`), else each wake as induced_velocity evaluates it."""
+    out = _combined_compiled(sims, targets, first)
     if out is not None:
         return out
     M = len(sims)
@@ -147,9 +137,6 @@ def _school_rollup_combined(sims, targets):
     far = [BodyFarField(s.body_x, s.body_z, s.sigma, s.mu, s.mu_te) if f else None
            for s, f in zip(sings, fast)]
     tip_gamma = [sim.wake.tip_circulation(s.mu_te) for sim, s in zip(sims, sings)]
-    evs = [sim.wake_model.evaluator for sim, f in zip(sims, fast) if f]
-    trees_fw = [fw for fw in evs if fw.n_nodes and not fw._direct()]
-    src = _SourceTrees(trees_fw) if trees_fw else None
     # every fast body's multipole and tip, stacked once (cross_body_velocity selects by index)
     fb = [i for i in range(M) if fast[i]]
     if fb:
@@ -159,33 +146,24 @@ def _school_rollup_combined(sims, targets):
                  np.array([sims[i].wake_model.delta for i in fb]),
                  np.array([sings[i].tip_x for i in fb]), np.array([sings[i].tip_z for i in fb]),
                  np.array([tip_gamma[i] for i in fb]))
-        row = {i: k for k, i in enumerate(fb)}
     out = []
     for j, (px, pz) in enumerate(targets):
         n_t = px.shape[0]
         u = np.zeros(n_t)
         w = np.zeros(n_t)
         trees = {}
-        bodies, wakes = [], []
         for i, sim in enumerate(sims):
             sing, model = sings[i], sim.wake_model
             if not fast[i]:
                 ui, wi = induced_velocity(px, pz, sing, sim.wake, model, ordered=(i == j))
                 u += ui
                 w += wi
-                continue
-            fw = model.evaluator
-            bodies.append(i)
-            if i == j:                 # the own wake exactly as induced_velocity
-                _wake_velocity(fw, px, pz, trees, True, u, w)
-            elif fw.n_nodes and not fw._direct():
-                wakes.append(fw)
-            else:
-                _wake_velocity(fw, px, pz, trees, False, u, w)
-        if bodies and n_t:
+            else:          # the wake as induced_velocity evaluates it (one Morton tree per set)
+                _wake_velocity(model.evaluator, px, pz, trees, i == j, u, w)
+        if fb and n_t:
             near, n_near = cross_body_velocity(
-                px, pz, np.array([row[i] for i in bodies], dtype=np.int64), *stack, u, w)
-            for k, i in enumerate(bodies):
+                px, pz, np.arange(len(fb), dtype=np.int64), *stack, u, w)
+            for k, i in enumerate(fb):
                 if n_near[k]:     # targets near a body: its exact panel sums
                     idx = near[k, :n_near[k]]
                     s = sings[i]
@@ -196,34 +174,28 @@ def _school_rollup_combined(sims, targets):
                                           SOURCE_NEAR_FACTOR, un, wn)
                     u[idx] += un
                     w[idx] += wn
-        # one compiled call per group of wakes sharing the expansion order and target leaves
-        groups = {}
-        for fw in wakes:
-            groups.setdefault((fw.order, fw.target_leaf_size, fw.parallel_min), []).append(fw)
-        for fws in groups.values():
-            _cross_wakes(src, fws, px, pz, trees, u, w)
         out.append((u, w))
     return out
 
 
 def _compiled_ok(evs, trees_fw, targets):
-    """Whether :func:`cross_terms` computes what the per-set loop would: every non-empty wake
-    has a source tree (the direct ones are added in body order by the loop), the trees share
-    the expansion order and target leaves, and every target set is evaluated serially."""
+    """Whether the compiled path applies: every non-empty wake has a source tree (a direct one
+    is summed by the per-set loop), the trees share the expansion order, and every target set
+    is small enough for one thread (larger ones go to the threads, per wake)."""
     if not trees_fw or any(fw.n_nodes and fw._direct() for fw in evs):
         return False
-    fw0 = trees_fw[0]
-    if any((fw.order, fw.target_leaf_size, fw.parallel_min)
-           != (fw0.order, fw0.target_leaf_size, fw0.parallel_min) for fw in trees_fw):
+    if any(fw.order != trees_fw[0].order for fw in trees_fw):
         return False
-    return get_num_threads() == 1 or all(px.shape[0] < fw0.parallel_min for px, _ in targets)
+    return (get_num_threads() == 1
+            or all(px.shape[0] < trees_fw[0].parallel_min for px, _ in targets))
 
 
-def _combined_compiled(sims, targets):
-    """:func:`_school_rollup_combined` in two compiled calls (:func:`body_multipoles`,
-    :func:`cross_terms`: the same operations in the same order), or None where they do not
-    apply (:func:`_compiled_ok`)."""
-    if not all(type(sim.wake_model) is FastWakeModel for sim in sims):
+def _combined_compiled(sims, targets, first):
+    """:func:`_school_rollup_combined` in three compiled calls, or None where they do not apply
+    (:func:`_compiled_ok`, or ``first`` not given): body_multipoles and school_body_velocity
+    (the bodies, as the per-set loop, to round-off) and school_wake_velocity (every wake on
+    every wake in one mutual traversal: the fast wake's accuracy, other cells)."""
+    if first is None or not all(type(sim.wake_model) is FastWakeModel for sim in sims):
         return None
     evs = [sim.wake_model.evaluator for sim in sims]
     trees_fw = [fw for fw in evs if fw.n_nodes and not fw._direct()]
@@ -231,7 +203,6 @@ def _combined_compiled(sims, targets):
         return None
     M = len(sims)
     sings = [sim.last.singularities() for sim in sims]
-    src = _SourceTrees(trees_fw)
     t_off = _offsets([px.shape[0] for px, _ in targets])
     u = np.zeros(int(t_off[-1]))
     w = np.zeros(int(t_off[-1]))
@@ -243,39 +214,68 @@ def _combined_compiled(sims, targets):
     mu_te = np.array([s.mu_te for s in sings])
     zc, r_body, mom_s, mom_g, mom_c = body_multipoles(bx, bz, n_off, sigma, mu, s_off, mu_te,
                                                       FAR_ORDER, KC)
+    tip_x = np.array([s.tip_x for s in sings])
+    tip_z = np.array([s.tip_z for s in sings])
     tip_gamma = np.array([sim.wake.tip_circulation(s.mu_te) for sim, s in zip(sims, sings)])
-    wake_of = np.array([src.index.get(id(fw), -1) for fw in evs], dtype=np.int64)
-    fw0 = trees_fw[0]
-    cross_terms(cat([px for px, _ in targets]), cat([pz for _, pz in targets]), t_off,
-                np.arange(M, dtype=np.int64), zc, 3.0 * r_body, mom_s, mom_g, mom_c,
-                np.array([sim.wake_model.delta for sim in sims]),
-                np.array([s.tip_x for s in sings]), np.array([s.tip_z for s in sings]),
-                tip_gamma, bx, bz, n_off, sigma, mu, s_off, mu_te, SOURCE_NEAR_FACTOR, wake_of,
-                fw0.target_leaf_size, src.wx, src.wz, src.gamma, src.node_off, src.n_nodes,
-                src.leaf, src.lvl_off, src.offsets, src.blk_off, src.cen, src.rad, src.mom,
-                src.theta, src.cutoff, src.delta, fw0.order, fw0._binom, u, w)
-    return [(u[t_off[j]:t_off[j + 1]], w[t_off[j]:t_off[j + 1]]) for j in range(M)]
+    school_body_velocity(cat([px for px, _ in targets]), cat([pz for _, pz in targets]), t_off,
+                         np.arange(M, dtype=np.int64), zc, 3.0 * r_body, mom_s, mom_g, mom_c,
+                         np.array([sim.wake_model.delta for sim in sims]), tip_x, tip_z,
+                         tip_gamma, bx, bz, n_off, sigma, mu, s_off, mu_te, SOURCE_NEAR_FACTOR,
+                         u, w)
+    # the wakes: set j is wake j's nodes first[j]..n-1, then its tip
+    src = _SourceTrees(trees_fw)
+    wake_of = [src.index.get(id(fw), -1) for fw in evs]
+    first_src = np.zeros(len(trees_fw), dtype=np.int64)
+    for j, s in enumerate(wake_of):
+        if s >= 0:
+            if targets[j][0].shape[0] != src.n_nodes[s] - first[j] + 1:
+                raise ValueError(f"body {j}: {targets[j][0].shape[0]} targets, not its "
+                                 f"{src.n_nodes[s] - first[j]} active nodes and the tip")
+            first_src[s] = first[j]
+    un = np.zeros(src.wx.shape[0])
+    wn = np.zeros(src.wx.shape[0])
+    tip_u = np.zeros(M)
+    tip_w = np.zeros(M)
+    school_wake_velocity(src.wx, src.wz, src.gamma, src.node_off, src.n_nodes, first_src,
+                         src.leaf, src.lvl_off, src.offsets, src.blk_off, src.cen, src.rad,
+                         src.mom, src.theta, src.cutoff, src.delta, trees_fw[0].order,
+                         trees_fw[0]._binom, tip_x, tip_z, un, wn, tip_u, tip_w)
+    out = []
+    for j, s in enumerate(wake_of):
+        uj, wj = u[t_off[j]:t_off[j + 1]], w[t_off[j]:t_off[j + 1]]
+        if s >= 0:
+            a, b = src.node_off[s] + first[j], src.node_off[s + 1]
+            uj[:-1] += un[a:b]
+            wj[:-1] += wn[a:b]
+        uj[-1] += tip_u[j]
+        wj[-1] += tip_w[j]
+        out.append((uj, wj))
+    return out
 
 
-def school_rollup(sims, targets, combine=None):
+def school_rollup(sims, targets, combine=None, first=None):
     """Velocity of every target set induced by every body, TE panel and wake.
 
     Parameters
     ----------
     sims : list of Simulation with ``last`` (this step's solution) and the wake models updated.
-    targets : list of (px, pz) per body: its active wake nodes and TE-panel tip (chain order).
+    targets : list of (px, pz) per body: its active wake nodes and TE-panel tip (chain order,
+        :func:`rollup_targets`).
+    combine : default three or more bodies (module docstring).
+    first : list of each body's first active node (:func:`rollup_targets`); the compiled
+        combined path needs it.
 
     Returns
     -------
     list of (u, w) per target set: the sum over bodies i of induced_velocity at the set, with
     ``ordered=True`` for the body's own wake, in body order (bit for bit); with ``combine``
-    (default: three or more bodies) the other bodies' terms combined per target set, equal to
-    that sum to round-off (module docstring).
+    the bodies' terms equal to that sum to round-off and the wakes' to the fast wake's
+    accuracy (module docstring).
     """
     if combine is None:
         combine = len(sims) >= 3
     if combine:
-        return _school_rollup_combined(sims, targets)
+        return _school_rollup_combined(sims, targets, first)
     far = [None] * len(sims)
     out = []
     for j, (px, pz) in enumerate(targets):

@@ -1,21 +1,21 @@
-"""The rollup's cross terms of a school of three or more bodies (panelsim.school_rollup with
-``combine``, docs/method.md §7) against the per-pair evaluations and direct sums.
+"""The rollup of a school of three or more bodies (panelsim.school_rollup with ``combine``,
+docs/method.md §7) against the per-pair evaluations and direct sums.
 
-school_rollup.cross_wake_velocity runs fastwake's traversal for several source trees into one
-set of local expansions: with one source it is tree_evaluate_serial (to round-off: its exact
-leaf pairs share one division between two targets), with several it equals the sum of separate
-evaluations to round-off. school_cross.cross_terms does a whole step's combined rollup in one
-call: the per-target-set loop's numbers.
-school_rollup.cross_body_velocity sums body_far_velocity's series for several bodies with the
-terms vectorised over targets: equal to it to round-off, and it hands back the targets inside a
-body's far-field radius.
+school_wakes.school_wake_velocity traverses every pair of wakes once for both directions:
+without expansions it is the direct Krasny sum to round-off (every node pair exactly once, the
+frozen nodes sources only, each source's own core), with the fast wake's settings it has the
+fast wake's accuracy. school_cross.cross_body_velocity sums body_far_velocity's series for
+several bodies with the terms vectorised over targets: equal to it to round-off, and it hands
+back the targets inside a body's far-field radius. A whole step (school_rollup) agrees with the
+per-pair path to the fast wake's accuracy.
 """
 import numpy as np
 
 from panelsim.fastwake import FastWake
 from panelsim.fastwake.body_far_field import BodyFarField, _split_far
 from panelsim.kernels import blob_velocity, chain_node_circulation
-from panelsim.school_rollup import TargetTree, _cross_wakes, _SourceTrees, cross_body_velocity
+from panelsim.school_rollup import _SourceTrees, cross_body_velocity, rollup_targets
+from panelsim.school_wakes import _p2p_mutual, school_wake_velocity
 from synthetic_wake import synthetic_wake
 
 CHORD = 0.07
@@ -41,60 +41,96 @@ def _evaluators(wakes):
     return fws
 
 
-def _per_pair(fws, px, pz):
+def _direct(wakes, deltas, px, pz):
+    """The exact Krasny-blob velocity of every wake's nodes at targets (kernels.blob_velocity)."""
     u = np.zeros(px.shape[0])
     w = np.zeros(px.shape[0])
-    for fw in fws:
-        fw.velocity(px, pz, u, w)
+    for (wx, wz, _, gamma), d in zip(wakes, deltas):
+        blob_velocity(px, pz, wx, wz, gamma, wx.shape[0], d, u, w)
     return u, w
 
 
-def test_one_source_is_tree_evaluate_serial():
-    """One other wake: the same traversal and downward pass as FastWake.velocity, so the same
-    numbers to round-off: 1e-14 of the largest velocity (the exact leaf pairs share a division
-    between two targets, ~1 ulp per pair, and a fresh compile of the fastmath kernels inlined
-    here can round differently from the cached one; a different expansion or near-field
-    decision would differ by ~1e-4)."""
+def _mutual(fws, first, theta=None):
+    """school_wake_velocity of the evaluators' trees: (u, w) at each wake's nodes first.. and
+    at two off-wake targets."""
+    src = _SourceTrees(fws)
+    th = src.theta if theta is None else np.full(len(fws), theta)
+    u = np.zeros(src.wx.shape[0])
+    w = np.zeros(src.wx.shape[0])
+    tips = (np.array([0.1 * CHORD, 0.3 * CHORD]), np.array([0.02 * CHORD, 2.1 * CHORD]))
+    tu = np.zeros(2)
+    tw = np.zeros(2)
+    school_wake_velocity(src.wx, src.wz, src.gamma, src.node_off, src.n_nodes,
+                         np.array(first, dtype=np.int64), src.leaf, src.lvl_off, src.offsets,
+                         src.blk_off, src.cen, src.rad, src.mom, th, src.cutoff, src.delta,
+                         fws[0].order, fws[0]._binom, *tips, u, w, tu, tw)
+    sets = [(u[a + f:b], w[a + f:b]) for a, b, f in zip(src.node_off[:-1], src.node_off[1:],
+                                                          first)]
+    return sets, tips, (tu, tw)
+
+
+def test_mutual_traversal_without_expansions_is_the_direct_sum():
+    """theta = 0 (no cell pair expanded): every node pair is summed exactly once, so each
+    active node gets the direct sum over all wakes' nodes to 1e-13 of the largest velocity
+    (~1e3 terms per node, each bounded by ~10x that scale). Wake 1 has a larger core (its pairs
+    take the one-way kernels, each side with its own core) and 300 frozen nodes (sources, not
+    targets); the two off-wake targets are exact sums."""
+    wakes = _wakes()
+    deltas = [DELTA, 1.3 * DELTA, DELTA]
+    fws = []
+    for (wx, wz, mu, gamma), d in zip(wakes, deltas):
+        fw = FastWake(d)
+        fw.update(wx, wz, mu, gamma, wx.shape[0], 0)
+        fws.append(fw)
+    first = [0, 300, 5]
+    sets, tips, (tu, tw) = _mutual(fws, first, theta=0.0)
+    for (wx, wz, _, _), f, (u, w) in zip(wakes, first, sets):
+        ud, wd = _direct(wakes, deltas, wx[f:], wz[f:])
+        scale = np.abs(np.r_[ud, wd]).max()
+        assert np.abs(u - ud).max() < 1e-13 * scale
+        assert np.abs(w - wd).max() < 1e-13 * scale
+    ud, wd = _direct(wakes, deltas, *tips)
+    assert np.abs(tu - ud).max() < 1e-13 * np.abs(ud).max()
+    assert np.abs(tw - wd).max() < 1e-13 * np.abs(wd).max()
+
+
+def test_mutual_traversal_has_the_fast_wake_accuracy():
+    """The fast wake's settings (theta 0.6, 12 terms, near cutoff 12 delta): relative rms error
+    against the direct sum at each wake's nodes below 1e-3, and within 1.5x the per-pair fast
+    wake's own (FastWake.velocity of each wake, the lone body's evaluation) at the same nodes:
+    the same expansions and acceptance rule on other cells. Measured 2.6-2.7e-4 against
+    3.2-4.0e-4 per pair."""
     wakes = _wakes()
     fws = _evaluators(wakes)
-    px, pz = wakes[0][0], wakes[0][1]
-    for k in (1, 2):
-        ref = _per_pair([fws[k]], px, pz)
-        u = np.zeros(px.shape[0])
-        w = np.zeros(px.shape[0])
-        _cross_wakes(_SourceTrees(fws), [fws[k]], px, pz, {}, u, w)
-        scale = np.abs(np.r_[ref[0], ref[1]]).max()
-        assert np.abs(u - ref[0]).max() < 1e-14 * scale
-        assert np.abs(w - ref[1]).max() < 1e-14 * scale
+    sets, _, _ = _mutual(fws, [0, 0, 0])
+    for k, (wx, wz, _, _) in enumerate(wakes):
+        ud, wd = _direct(wakes, [DELTA] * 3, wx, wz)
+        up = np.zeros(wx.shape[0])
+        wp = np.zeros(wx.shape[0])
+        for i, fw in enumerate(fws):
+            fw.velocity(wx, wz, up, wp, ordered=i == k)
+        rms = np.sqrt(np.mean(ud ** 2 + wd ** 2))
+        err = np.sqrt(np.mean((sets[k][0] - ud) ** 2 + (sets[k][1] - wd) ** 2)) / rms
+        err_pairs = np.sqrt(np.mean((up - ud) ** 2 + (wp - wd) ** 2)) / rms
+        assert err < 1e-3 and err < 1.5 * err_pairs, (k, err, err_pairs)
 
 
-def test_several_sources_are_the_sum_of_separate_evaluations():
-    """Two wakes at a third's nodes: the sum of the two evaluations to 1e-13 of the largest
-    velocity (only the order of additions differs; every term is bounded by that velocity's
-    scale times ~10 and there are ~1e3 of them, so round-off is ~1e-14), and the direct sum
-    to the fast wake's accuracy at another wake's nodes: relative rms < 3e-3 (measured 1.5e-3:
-    the other wakes' velocity there is small and smooth, so the blob/point-vortex difference
-    beyond the near cutoff weighs more than at a wake's own nodes, ~2e-4)."""
-    wakes = _wakes()
-    fws = _evaluators(wakes)
-    px, pz = wakes[0][0], wakes[0][1]
-    ref = _per_pair(fws[1:], px, pz)
-    trees = {}
-    u = np.zeros(px.shape[0])
-    w = np.zeros(px.shape[0])
-    _cross_wakes(_SourceTrees(fws), fws[1:], px, pz, trees, u, w)
-    assert list(trees) == [(32, 2048, False)]      # one Morton tree for all the other wakes
-    assert isinstance(trees[(32, 2048, False)], TargetTree)
-    scale = np.abs(np.r_[ref[0], ref[1]]).max()
-    assert np.abs(u - ref[0]).max() < 1e-13 * scale
-    assert np.abs(w - ref[1]).max() < 1e-13 * scale
-    ud = np.zeros(px.shape[0])
-    wd = np.zeros(px.shape[0])
-    for wx, wz, _, gamma in wakes[1:]:
-        blob_velocity(px, pz, wx, wz, gamma, wx.shape[0], DELTA, ud, wd)
-    err = np.sqrt(np.mean((u - ud) ** 2 + (w - wd) ** 2) / np.mean(ud ** 2 + wd ** 2))
-    assert err < 3e-3
+def test_mutual_leaf_sum_is_two_one_way_sums():
+    """The mutual exact leaf pair (both directions, one denominator per pair, one division for
+    two rows) against fastwake's _p2p_velocity each way, odd and even row counts: 1e-14 of the
+    largest velocity (the shared division adds ~1 ulp per pair)."""
+    from panelsim.fastwake.wake_evaluator import _p2p_velocity
 
+    wx, wz, mu, _ = synthetic_wake(96, chord=CHORD, seed=3)
+    gamma = chain_node_circulation(mu, 95, np.empty(96))
+    for a0, a1, b0, b1 in ((0, 32, 40, 72), (3, 22, 60, 96), (0, 45, 50, 51)):
+        ref = np.zeros((2, 96))
+        _p2p_velocity(wx, wz, a0, a1, wx, wz, gamma, b0, b1, DELTA ** 2, ref[0], ref[1])
+        _p2p_velocity(wx, wz, b0, b1, wx, wz, gamma, a0, a1, DELTA ** 2, ref[0], ref[1])
+        got = np.zeros((2, 96))
+        _p2p_mutual(wx[a0:a1], wz[a0:a1], gamma[a0:a1], wx[b0:b1], wz[b0:b1], gamma[b0:b1],
+                    DELTA ** 2, got[0, a0:a1], got[1, a0:a1], got[0, b0:b1], got[1, b0:b1])
+        assert np.abs(got - ref).max() < 1e-14 * np.abs(ref).max()
 
 def _bodies():
     """Three foils (150 panels) with random strengths, 2 c apart in z, one rotated."""
@@ -153,11 +189,11 @@ def test_cross_body_velocity_is_body_far_velocity():
 
 def test_paired_leaf_sum_is_the_exact_leaf_sum():
     """The other wakes' exact leaf pairs two targets at a time with one division for both
-    (school_cross._p2p_velocity_paired) against fastwake's _p2p_velocity, odd and even target
+    (school_wakes._p2p_velocity_paired) against fastwake's _p2p_velocity, odd and even target
     counts: 1e-14 of the largest velocity (the shared division adds ~1 ulp per pair; 32
     sources per leaf, so the sums move by ~1e-15 of their terms' scale)."""
     from panelsim.fastwake.wake_evaluator import _p2p_velocity
-    from panelsim.school_cross import _p2p_velocity_paired
+    from panelsim.school_wakes import _p2p_velocity_paired
 
     wx, wz, mu, _ = synthetic_wake(64, chord=CHORD, seed=3)
     gamma = chain_node_circulation(mu, 63, np.empty(64))
@@ -192,30 +228,46 @@ def _school(M, steps=90):
         school.advance_wakes()
     for s in sims:
         s.wake_model.update(s.wake)
-    targets = [(np.append(s.wake.x[s.wake.n_frozen:s.wake.n], s.last.tip_x),
-                np.append(s.wake.z[s.wake.n_frozen:s.wake.n], s.last.tip_z)) for s in sims]
-    return sims, targets
+    targets = rollup_targets(sims)
+    return sims, [t[:2] for t in targets], [t[2] for t in targets]
 
 
-def test_one_call_per_step_is_the_per_set_loop(monkeypatch):
-    """Three bodies with trees: school_cross.body_multipoles + cross_terms (one call per step)
-    give what the per-target-set loop of _school_rollup_combined gives (the same kernels in
-    the same order; 1e-14 of the largest velocity, for a fresh compile's 1-ulp roundings), and
-    the per-pair sum of induced_velocity to round-off (1e-13)."""
+def test_one_call_per_step_is_the_per_pair_path(monkeypatch):
+    """Three bodies with trees, a whole step of the rollup:
+    * the compiled path (body_multipoles, school_body_velocity, school_wake_velocity) against
+      the per-pair sum of induced_velocity: relative rms difference < 1e-3 at every target set
+      (each has the fast wake's 2-4e-4 error, on other cells; measured 3e-6 to 9e-5);
+    * with the wakes' circulations zeroed (the bodies and TE-panel tips alone): 1e-13 of the
+      largest velocity (the same series and kernels in another order);
+    * the per-set loop it falls back to: the per-pair numbers to 1e-13 (the same evaluations
+      added in another order)."""
     import panelsim.school_rollup as sr
 
-    sims, targets = _school(3)
+    sims, targets, first = _school(3)
     evs = [s.wake_model.evaluator for s in sims]
     assert all(not fw._direct() for fw in evs) and sr._compiled_ok(evs, evs, targets)
-    one = sr.school_rollup(sims, targets)
-    monkeypatch.setattr(sr, "_compiled_ok", lambda *a: False)
-    loop = sr.school_rollup(sims, targets)
+    one = sr.school_rollup(sims, targets, first=first)
     pairs = sr.school_rollup(sims, targets, combine=False)
-    for a, b, c in zip(one, loop, pairs):
+    for a, c in zip(one, pairs):
+        rms = np.sqrt(np.mean(c[0] ** 2 + c[1] ** 2))
+        assert np.sqrt(np.mean((a[0] - c[0]) ** 2 + (a[1] - c[1]) ** 2)) < 1e-3 * rms
+    with monkeypatch.context() as m:
+        m.setattr(sr, "_compiled_ok", lambda *a: False)
+        loop = sr.school_rollup(sims, targets, first=first)
+    for a, c in zip(loop, pairs):
         scale = np.abs(np.r_[c[0], c[1]]).max()
-        for k in range(2):
-            assert np.abs(a[k] - b[k]).max() < 1e-14 * scale
-            assert np.abs(a[k] - c[k]).max() < 1e-13 * scale
+        assert np.abs(a[0] - c[0]).max() < 1e-13 * scale
+        assert np.abs(a[1] - c[1]).max() < 1e-13 * scale
+    for s in sims:
+        s.wake.gamma[:] = 0.0
+        s.wake_model.update(s.wake)
+    one = sr.school_rollup(sims, targets, first=first)
+    pairs = sr.school_rollup(sims, targets, combine=False)
+    for a, c in zip(one, pairs):
+        scale = np.abs(np.r_[c[0], c[1]]).max()
+        assert scale > 0.0
+        assert np.abs(a[0] - c[0]).max() < 1e-13 * scale
+        assert np.abs(a[1] - c[1]).max() < 1e-13 * scale
 
 
 def test_body_multipoles_are_body_far_fields():
