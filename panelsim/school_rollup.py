@@ -82,7 +82,7 @@ def _wake_velocity(fw, px, pz, trees, ordered, out_u, out_w):
 
 class _SourceTrees:
     """Every fast wake's source tree of this step concatenated once, in the layout of
-    cross_wake_velocity (a target set then selects the other wakes by index)."""
+    school_wakes.school_wake_velocity."""
 
     def __init__(self, fws):
         n = [fw.n_nodes for fw in fws]
