@@ -4,11 +4,11 @@ The rollup moves each active wake node with the Krasny-blob velocity of every wa
 (its own and the others'). For a pair of wakes A, B the velocity of A at B's nodes and of B at
 A's nodes need the same node-to-node distances and the same cell separations, so one traversal
 of the pair serves both directions (a mutual, or symmetric, dual-tree traversal: Dehnen 2002,
-§3): an accepted cell pair gives two multipole-to-local translations, one into each cell; an
-exact leaf pair computes each distance and its Krasny denominator once for the two nodes. Every
-wake's implicit chain-block tree (panelsim.fastwake.tree) is both its source and its target
-tree, so no target tree is built. A wake with itself is traversed the same way, each pair of
-its cells once.
+J. Comput. Phys. 179): an accepted cell pair gives two multipole-to-local translations, one
+into each cell; an exact leaf pair computes each distance and its Krasny denominator once for
+the two nodes. Every wake's implicit chain-block tree (panelsim.fastwake.tree) is both its
+source and its target tree, so no target tree is built. A wake with itself is traversed the
+same way, each pair of its cells once.
 
 Same kernels and acceptance rule as the fast wake (fastwake.wake_evaluator): a cell pair is
 expanded when (r_A + r_B) < theta d and d - (r_A + r_B) >= cutoff, with p expansion terms; the
