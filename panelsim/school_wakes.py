@@ -27,6 +27,7 @@ from .fastwake.tree import _HOT, TWO_PI, _horner, _l2l, _m2l, root_level
 from .fastwake.wake_evaluator import _p2p_velocity
 
 _STACK = 512   # as fastwake.wake_evaluator: about the two trees' depths added
+_TIE = 1.0 - 1e-12   # radii this close count as equal (split both cells)
 
 
 @njit(**_HOT)
@@ -206,20 +207,17 @@ def _traverse_pair(sa, sb, wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_of
                 stKb[top] = 2 * ka + c1
                 top += 1
             continue
-        # split the larger cell (a leaf is never split)
-        if lb == 0 or (la > 0 and rad[ia] >= rad[ib]):
-            for c in range(2):
-                stLa[top] = la - 1
-                stKa[top] = 2 * ka + c
-                stLb[top] = lb
-                stKb[top] = kb
-                top += 1
-        else:
-            for c in range(2):
-                stLa[top] = la
-                stKa[top] = ka
-                stLb[top] = lb - 1
-                stKb[top] = 2 * kb + c
+        # split the larger cell, both if their radii agree to round-off (a leaf is never
+        # split): the choice then does not depend on which wake is a, so mirrored wakes get
+        # mirrored cell pairs and the same expansions
+        split_a = la > 0 and (lb == 0 or rad[ia] >= rad[ib] * _TIE)
+        split_b = lb > 0 and (la == 0 or rad[ib] >= rad[ia] * _TIE)
+        for ca in range(2 if split_a else 1):
+            for cb in range(2 if split_b else 1):
+                stLa[top] = la - 1 if split_a else la
+                stKa[top] = 2 * ka + ca if split_a else ka
+                stLb[top] = lb - 1 if split_b else lb
+                stKb[top] = 2 * kb + cb if split_b else kb
                 top += 1
 
 

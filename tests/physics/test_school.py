@@ -91,6 +91,39 @@ def test_kelvin_whole_school(mirrored_pair):
     assert np.abs(total.values).max() < 1e-14 * scale
 
 
+def test_four_bodies_mirror_symmetry_and_kelvin(monkeypatch):
+    """Two staggered foils and their mirror images about z = -0.5 c (anti-phase), fast wake:
+    four bodies, so the rollup goes through one mutual traversal of all wakes
+    (panelsim.school_wakes), whose cells are each wake's chain blocks, mirrored with the wakes.
+    Each body and its image have equal thrust and opposite lift at every step to 1e-7 of the
+    amplitude. Measured up to 2.9e-9 (thrust) and 7.4e-9 (lift): the traversal is symmetric to
+    round-off for exact images (unit test), but z -> -c - z is not exact in floating point,
+    and 1-ulp differences now and then decide a cell pair differently (expansion or exact
+    sum). The per-pair path's Morton target trees depend on the orientation: 7e-5 here,
+    1.1e-5 for the mirrored pair with the fast wake (the pair's 1e-10 check uses the direct
+    wake). The whole school's bound plus wake
+    circulation is zero at every step (1e-14 of the bound circulation)."""
+    import panelsim.school_rollup as sr
+
+    calls = []
+    traversal = sr.school_wake_velocity
+    monkeypatch.setattr(sr, "school_wake_velocity",
+                        lambda *a: calls.append(1) or traversal(*a))
+    case = replace(TOWED, n_cycles=3, wake_method="fast")
+    s = panelsim.simulate_school(SchoolCase(bodies=[
+        case, SchoolMember(case, x0=1.5, z0=1.0),
+        SchoolMember(case, z0=-1.0, mirror=True), SchoolMember(case, x0=1.5, z0=-2.0,
+                                                               mirror=True)]))
+    assert len(calls) > 40          # the mutual traversal ran (wakes past 64 nodes)
+    T, L = s["thrust"].values, s["lift"].values
+    for k, image in ((0, 2), (1, 3)):
+        assert np.abs(T[k] - T[image]).max() < 1e-7 * np.abs(T).max(), k
+        assert np.abs(L[k] + L[image]).max() < 1e-7 * np.abs(L).max(), k
+    assert np.abs(T[1] - T[0]).max() > 1e-3 * np.abs(T).max()    # the bodies interact
+    total = (s["circulation_bound"] + s["circulation_wake"]).sum("body")
+    assert np.abs(total.values).max() < 1e-14 * np.abs(s["circulation_bound"].values).max()
+
+
 @pytest.mark.parametrize("N_step", [40, 80])
 def test_onset_flow_matches_panels_without_impingement(mirrored_pair, N_step):
     """Side by side nothing impinges: the other wake as Gaussian-core vortices in the source term

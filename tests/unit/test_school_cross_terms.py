@@ -115,6 +115,26 @@ def test_mutual_traversal_has_the_fast_wake_accuracy():
         assert err < 1e-3 and err < 1.5 * err_pairs, (k, err, err_pairs)
 
 
+def test_mutual_traversal_is_mirror_symmetric():
+    """Two wakes and their exact mirror images (z -> -z, circulations reversed): the images get
+    the mirrored velocities to 1e-14 of the largest (round-off). The traversal's choices do not
+    depend on which wake of a pair comes first: cells whose radii agree to round-off are split
+    together (the larger-cell rule alone split the first wake's, and the images differed by
+    1.5e-8, the expansions' error on other cell pairs)."""
+    wakes = []
+    for k, n in enumerate((300, 400)):
+        wx, wz, mu, _ = synthetic_wake(n, chord=CHORD, seed=k)
+        gamma = chain_node_circulation(mu, n - 1, np.empty(n))
+        wakes.append((wx, wz + CHORD * (k + 0.5), mu, gamma))
+    wakes += [(wx, -wz, -mu, -gamma) for wx, wz, mu, gamma in wakes]
+    sets, _, _ = _mutual(_evaluators(wakes), [0, 0, 0, 0])
+    for k in range(2):
+        (u, w), (um, wm) = sets[k], sets[k + 2]
+        scale = np.abs(np.r_[u, w]).max()
+        assert np.abs(u - um).max() < 1e-14 * scale
+        assert np.abs(w + wm).max() < 1e-14 * scale
+
+
 def test_mutual_leaf_sum_is_two_one_way_sums():
     """The mutual exact leaf pair (both directions, one denominator per pair, one division for
     two rows) against fastwake's _p2p_velocity each way, odd and even row counts: 1e-14 of the
