@@ -24,6 +24,12 @@ FAR_ORDER = 18
 _SOA_CHUNK = 64   # targets per pass of _far_velocity_soa
 
 
+@njit(inline="always")
+def _cmul(ar, ai, br, bi):
+    """(ar + i ai)(br + i bi) in real arithmetic, so that the loops over targets vectorise."""
+    return ar * br - ai * bi, ar * bi + ai * br
+
+
 @njit(**_HOT)
 def _far_velocity_soa(zr, zi, sr, si, mom_s, mom_g, mom_c, d2, out_u, out_w):
     """fastwake.body_far_velocity at targets Z = zr + i zi relative to the body centre,
@@ -106,18 +112,10 @@ def _far_velocity_soa(zr, zi, sr, si, mom_s, mom_g, mom_c, d2, out_u, out_w):
             t2i[t] = xr * ii[t] + xi * ir[t]
     for t in range(M):
         # ss, sg, T1, T2 times 1/Z (T's powers Z^-(a+2); the |1/Z|^2 of T2 below)
-        xr = ar[t] * ir[t] - ai[t] * ii[t]
-        ai[t] = ar[t] * ii[t] + ai[t] * ir[t]
-        ar[t] = xr
-        xr = gr[t] * ir[t] - gi[t] * ii[t]
-        gi[t] = gr[t] * ii[t] + gi[t] * ir[t]
-        gr[t] = xr
-        xr = t1r[t] * ir[t] - t1i[t] * ii[t]
-        t1i[t] = t1r[t] * ii[t] + t1i[t] * ir[t]
-        t1r[t] = xr
-        xr = t2r[t] * ir[t] - t2i[t] * ii[t]
-        t2i[t] = t2r[t] * ii[t] + t2i[t] * ir[t]
-        t2r[t] = xr
+        ar[t], ai[t] = _cmul(ar[t], ai[t], ir[t], ii[t])
+        gr[t], gi[t] = _cmul(gr[t], gi[t], ir[t], ii[t])
+        t1r[t], t1i[t] = _cmul(t1r[t], t1i[t], ir[t], ii[t])
+        t2r[t], t2i[t] = _cmul(t2r[t], t2i[t], ir[t], ii[t])
         # corr = T1 - d2 |1/Z|^2 T2 ; W = (ss - i (sg - d2 corr)) / 2 pi
         m2 = ir[t] * ir[t] + ii[t] * ii[t]
         cr = t1r[t] - d2 * m2 * t2r[t]
