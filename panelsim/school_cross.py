@@ -128,7 +128,7 @@ def _far_velocity_soa(zr, zi, sr, si, mom_s, mom_g, mom_c, d2, out_u, out_w):
 
 @njit(cache=True)
 def cross_body_velocity(px, pz, sources, zc, r_far, mom_s, mom_g, mom_c, delta, tip_x, tip_z,
-                        tip_gamma, out_u, out_w):
+                        tip_gamma, skip, out_u, out_w):
     """ADD the far-field velocity of several bodies (fastwake.body_far_velocity's series, to
     round-off) at the targets beyond each one's far-field radius, and each body's TE-panel tip
     vortex (Krasny blob, as kernels.blob_velocity) at all targets, m/s.
@@ -141,6 +141,8 @@ def cross_body_velocity(px, pz, sources, zc, r_far, mom_s, mom_g, mom_c, delta, 
         mom_c : (B, KC+1, KC+1) the bodies' moments
         (fastwake.body_multipole).
     delta : (B,) Krasny cores, m. tip_x, tip_z, tip_gamma : (B,) tip vortices (m, m^2/s).
+    skip : (S, M) bool, or (S, 0): the targets whose far field and near sums of body
+        sources[k] are left out (school_wakes.school_wake_velocity took them; its tip is not).
     out_u, out_w : (M,) float64, ADDed.
 
     Returns
@@ -159,11 +161,14 @@ def cross_body_velocity(px, pz, sources, zc, r_far, mom_s, mom_g, mom_c, delta, 
     fw = np.empty(M)
     sr = np.empty(7 * min(M, _SOA_CHUNK))
     si = np.empty(7 * min(M, _SOA_CHUNK))
+    masked = skip.shape[1] > 0
     for k in range(S):
         b = sources[k]
         r2 = r_far[b] * r_far[b]
         nf = 0
         for i in range(M):
+            if masked and skip[k, i]:
+                continue
             dx = px[i] - zc[b].real
             dz = pz[i] - zc[b].imag
             if dx * dx + dz * dz > r2:
@@ -200,7 +205,7 @@ def cross_body_velocity(px, pz, sources, zc, r_far, mom_s, mom_g, mom_c, delta, 
 @njit(cache=True)
 def school_body_velocity(tx, tz, t_off, bodies, zc, r_far, mom_s, mom_g, mom_c, delta, tip_x,
                          tip_z, tip_gamma, body_x, body_z, n_off, sigma, mu, s_off, mu_te,
-                         near_factor, out_u, out_w):
+                         near_factor, covered, target_node, out_u, out_w):
     """ADD, at every target set of the school, the velocity of every fast body and its TE-panel
     tip: its far field and tip (:func:`cross_body_velocity`), then its exact panel sums at the
     targets within its far-field radius (kernels.body_induced_velocity), in body order. One
@@ -213,6 +218,10 @@ def school_body_velocity(tx, tz, t_off, bodies, zc, r_far, mom_s, mom_g, mom_c, 
         layout, ADDed. bodies : (S,) int64 rows of the fast bodies in the stacked body arrays
         (zc .. tip_gamma as for cross_body_velocity; body_x, body_z at n_off, sigma, mu at
         s_off, mu_te : (B,) their singularities; near_factor as kernels').
+    covered : (B, n) bool, and target_node : (M,) int64: the targets t_off[j] + t of set j
+        (t < its size - 1: the nodes before its tip) are the nodes target_node[j] + t of the
+        layout of covered (-1: none); a body's far field and near sums are left out where
+        covered (school_wakes.school_wake_velocity evaluated it there). covered (B, 0): none.
     """
     M = t_off.shape[0] - 1
     S = bodies.shape[0]
@@ -226,8 +235,13 @@ def school_body_velocity(tx, tz, t_off, bodies, zc, r_far, mom_s, mom_g, mom_c, 
         pz = tz[a:b]
         u = out_u[a:b]
         w = out_w[a:b]
+        node = target_node[j] if covered.shape[1] else -1
+        skip = np.zeros((S, b - a if node >= 0 else 0), dtype=np.bool_)
+        if node >= 0:
+            for k in range(S):
+                skip[k, :b - a - 1] = covered[bodies[k], node:node + b - a - 1]
         near, n_near = cross_body_velocity(px, pz, bodies, zc, r_far, mom_s, mom_g, mom_c,
-                                           delta, tip_x, tip_z, tip_gamma, u, w)
+                                           delta, tip_x, tip_z, tip_gamma, skip, u, w)
         for k in range(S):
             nk = n_near[k]
             if nk:

@@ -29,11 +29,14 @@ Lengths in m, velocities in m/s.
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numba import get_num_threads
 
 from .fastwake import build_target_tree, morton_order, target_subroots, tree_evaluate
 from .fastwake import tree_evaluate_serial
+from .fastwake.tree import binomial_table
 from .fastwake.body_far_field import KC, BodyFarField
 from .kernels import blob_velocity, body_induced_velocity
 from .school_cross import FAR_ORDER, body_multipoles, cross_body_velocity, school_body_velocity
@@ -106,6 +109,12 @@ class _SourceTrees:
         self.delta = np.array([fw.delta for fw in fws])
 
 
+@functools.lru_cache(maxsize=4)
+def _body_binomial(n):
+    """The binomial table of the bodies' multipole-to-local translations (school_wakes)."""
+    return binomial_table(n)
+
+
 def _offsets(sizes):
     out = [0]
     for k in sizes:
@@ -162,7 +171,8 @@ def _school_rollup_combined(sims, targets, first):
                 _wake_velocity(model.evaluator, px, pz, trees, i == j, u, w)
         if fb and n_t:
             near, n_near = cross_body_velocity(
-                px, pz, np.arange(len(fb), dtype=np.int64), *stack, u, w)
+                px, pz, np.arange(len(fb), dtype=np.int64), *stack,
+                np.zeros((len(fb), 0), dtype=np.bool_), u, w)
             for k, i in enumerate(fb):
                 if n_near[k]:     # targets near a body: its exact panel sums
                     idx = near[k, :n_near[k]]
@@ -217,29 +227,36 @@ def _combined_compiled(sims, targets, first):
     tip_x = np.array([s.tip_x for s in sings])
     tip_z = np.array([s.tip_z for s in sings])
     tip_gamma = np.array([sim.wake.tip_circulation(s.mu_te) for sim, s in zip(sims, sings)])
-    school_body_velocity(cat([px for px, _ in targets]), cat([pz for _, pz in targets]), t_off,
-                         np.arange(M, dtype=np.int64), zc, 3.0 * r_body, mom_s, mom_g, mom_c,
-                         np.array([sim.wake_model.delta for sim in sims]), tip_x, tip_z,
-                         tip_gamma, bx, bz, n_off, sigma, mu, s_off, mu_te, SOURCE_NEAR_FACTOR,
-                         u, w)
-    # the wakes: set j is wake j's nodes first[j]..n-1, then its tip
+    # the wakes, and the bodies' far fields at the wake cells that accept them (the other
+    # nodes then get the bodies' series and near sums): set j is wake j's nodes
+    # first[j]..n-1, then its tip
     src = _SourceTrees(trees_fw)
     wake_of = [src.index.get(id(fw), -1) for fw in evs]
     first_src = np.zeros(len(trees_fw), dtype=np.int64)
+    target_node = np.full(M, -1, dtype=np.int64)
     for j, s in enumerate(wake_of):
         if s >= 0:
             if targets[j][0].shape[0] != src.n_nodes[s] - first[j] + 1:
                 raise ValueError(f"body {j}: {targets[j][0].shape[0]} targets, not its "
                                  f"{src.n_nodes[s] - first[j]} active nodes and the tip")
             first_src[s] = first[j]
+            target_node[j] = src.node_off[s] + first[j]
     un = np.zeros(src.wx.shape[0])
     wn = np.zeros(src.wx.shape[0])
     tip_u = np.zeros(M)
     tip_w = np.zeros(M)
+    covered = np.zeros((M, src.wx.shape[0]), dtype=np.bool_)
+    p = trees_fw[0].order
     school_wake_velocity(src.wx, src.wz, src.gamma, src.node_off, src.n_nodes, first_src,
                          src.leaf, src.lvl_off, src.offsets, src.blk_off, src.cen, src.rad,
-                         src.mom, src.theta, src.cutoff, src.delta, trees_fw[0].order,
-                         trees_fw[0]._binom, tip_x, tip_z, un, wn, tip_u, tip_w)
+                         src.mom, src.theta, src.cutoff, src.delta, p, trees_fw[0]._binom,
+                         tip_x, tip_z, zc, r_body, 1j * mom_s + mom_g,
+                         _body_binomial(FAR_ORDER + p), covered, un, wn, tip_u, tip_w)
+    school_body_velocity(cat([px for px, _ in targets]), cat([pz for _, pz in targets]), t_off,
+                         np.arange(M, dtype=np.int64), zc, 3.0 * r_body, mom_s, mom_g, mom_c,
+                         np.array([sim.wake_model.delta for sim in sims]), tip_x, tip_z,
+                         tip_gamma, bx, bz, n_off, sigma, mu, s_off, mu_te, SOURCE_NEAR_FACTOR,
+                         covered, target_node, u, w)
     out = []
     for j, s in enumerate(wake_of):
         uj, wj = u[t_off[j]:t_off[j + 1]], w[t_off[j]:t_off[j + 1]]

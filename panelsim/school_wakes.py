@@ -15,8 +15,17 @@ expanded when (r_A + r_B) < theta d and d - (r_A + r_B) >= cutoff, with p expans
 other pairs are summed with the exact Krasny kernel. So the error is the fast wake's (its
 expansions and the blob-point difference beyond the cutoff), only the cells differ. Where the
 wakes' settings differ, the pair uses the stricter of them (smaller theta, larger cutoff); a
-node's velocity always uses the core of the node that induces it. Lengths in m, circulations in
-m^2/s, velocities in m/s.
+node's velocity always uses the core of the node that induces it.
+
+The same traversal takes the bodies' far fields (three or more bodies): a body's multipole
+(fastwake.body_far_field, about its centre, radius r_b) goes into the local expansion of every
+wake cell that it accepts by the fast wake's rule, (r_b + r_cell) < theta d and
+d - (r_b + r_cell) >= cutoff, its own wake's included, and the downward pass evaluates it with
+the wakes' own; the cells' nodes are marked as covered, and school_cross.school_body_velocity
+leaves them out (the nearer nodes keep its series and exact panel sums). The series' Krasny
+correction is dropped there, as for an accepted wake cell (every node at least cutoff away:
+relative delta^2 / cutoff^2 at most).
+Lengths in m, circulations in m^2/s, velocities in m/s.
 """
 from __future__ import annotations
 
@@ -262,11 +271,73 @@ def _downward(s, wx, wz, node_off, n_nodes, first, leaf, lvl_off, offsets, blk_o
                 out_w[o + i] += v.real / TWO_PI
 
 
+@njit(**_HOT)
+def _m2l_body(coef, dz, binom, cs, loc):
+    """Add to loc (p,) the local expansion about Z_T of a body's far field
+    F(Z) = sum_q coef_q (Z - Z_B)^-(q+1), q < Q; dz = Z_T - Z_B:
+    L_l = (-1)^l dz^-l sum_q C(q+l, l) coef_q dz^-(q+1) (fastwake.tree._m2l with Q multipole
+    terms and p local ones). binom : table of size >= Q + p - 1; cs : (Q,) scratch."""
+    inv = 1.0 / dz
+    f = inv
+    Q = coef.shape[0]
+    for q in range(Q):
+        cs[q] = coef[q] * f
+        f *= inv
+    g = 1.0 + 0j
+    for l in range(loc.shape[0]):
+        acc = 0j
+        for q in range(Q):
+            acc += binom[q + l, l] * cs[q]
+        loc[l] += g * acc
+        g *= -inv
+
+
+@njit(**_HOT)
+def _body_into_wake(b, s, body_cen, body_rad, body_coef, node_off, n_nodes, first, leaf,
+                    lvl_off, offsets, blk_off, cen, rad, theta, cutoff, body_binom, cs, loc,
+                    has_loc, covered):
+    """Body b's far field into the local expansions of the cells of wake s it accepts (module
+    docstring), top down; their nodes are marked in covered[b]."""
+    n = n_nodes[s]
+    L = leaf[s]
+    o = node_off[s]
+    zb = body_cen[b]
+    rb = body_rad[b]
+    stL = np.empty(_STACK, dtype=np.int64)
+    stK = np.empty(_STACK, dtype=np.int64)
+    stL[0] = root_level(n, L)
+    stK[0] = 0
+    top = 1
+    while top > 0:
+        top -= 1
+        l = stL[top]
+        k = stK[top]
+        s0 = k * (L << l)
+        s1 = min(s0 + (L << l), n)
+        if s0 >= n or s1 <= first[s]:
+            continue
+        c = blk_off[s] + offsets[lvl_off[s] + l] + k
+        dz = cen[c] - zb
+        d = abs(dz)
+        rr = rb + rad[c]
+        if rr < theta[s] * d and d - rr >= cutoff[s]:
+            _m2l_body(body_coef[b], dz, body_binom, cs, loc[c])
+            has_loc[c] = True
+            covered[b, o + s0:o + s1] = True
+        elif l > 0:
+            for ch in range(2):
+                stL[top] = l - 1
+                stK[top] = 2 * k + ch
+                top += 1
+
+
 @njit(cache=True)
 def school_wake_velocity(wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_off, offsets,
                          blk_off, cen, rad, mom, theta, cutoff, delta, p, binom, tip_x, tip_z,
-                         out_u, out_w, tip_u, tip_w):
-    """ADD the velocity of every wake's nodes at every wake's active nodes and TE-panel tips.
+                         body_cen, body_rad, body_coef, body_binom, covered, out_u, out_w,
+                         tip_u, tip_w):
+    """ADD the velocity of every wake's nodes at every wake's active nodes and TE-panel tips,
+    and of the given bodies' far fields at the cells of the other wakes that accept them.
 
     Parameters
     ----------
@@ -280,6 +351,12 @@ def school_wake_velocity(wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_off,
     theta, cutoff, delta : (S,) opening criterion, near cutoff (m), Krasny core (m).
     p : expansion terms (all wakes'). binom : binomial table of size >= 2p.
     tip_x, tip_z : (T,) further targets off the wakes (the TE-panel tips), m: exact sums.
+    body_cen : (B,) complex body centres, m; body_rad : (B,) radii, m; body_coef : (B, Q)
+        complex, each body's far field 2 pi i (u - i w) = sum_q body_coef_q (Z - Z_B)^-(q+1)
+        (i A_q + B_q of fastwake.body_multipole); body_binom : binomial table of size
+        >= Q + p - 1. B = 0: no bodies.
+    covered : (B, len(wx)) bool, set True at the nodes of the cells body b entered (the
+        caller leaves its series out there).
     out_u, out_w : like wx, ADDed at the active nodes (the frozen ones get partial sums: do
         not use them). tip_u, tip_w : (T,), ADDed.
     """
@@ -299,6 +376,13 @@ def school_wake_velocity(wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_off,
             _traverse_pair(sa, sb, wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_off,
                            offsets, blk_off, cen, rad, mom, theta, cutoff, delta, p, binom, cs,
                            loc, has_loc, acc_u, acc_w)
+    cs_body = np.empty(body_coef.shape[1], dtype=np.complex128)
+    for b in range(body_cen.shape[0]):
+        for s in range(S):
+            if n_nodes[s]:
+                _body_into_wake(b, s, body_cen, body_rad, body_coef, node_off, n_nodes, first,
+                                leaf, lvl_off, offsets, blk_off, cen, rad, theta, cutoff,
+                                body_binom, cs_body, loc, has_loc, covered)
     for s in range(S):
         if n_nodes[s]:
             _downward(s, wx, wz, node_off, n_nodes, first, leaf, lvl_off, offsets, blk_off,

@@ -50,6 +50,14 @@ def _direct(wakes, deltas, px, pz):
     return u, w
 
 
+def _no_bodies(n):
+    """school_wake_velocity's body arguments for no bodies (n wake nodes)."""
+    from panelsim.school_cross import FAR_ORDER
+    return (np.zeros(0, dtype=np.complex128), np.zeros(0),
+            np.zeros((0, FAR_ORDER), dtype=np.complex128), np.zeros((1, 1)),
+            np.zeros((0, n), dtype=np.bool_))
+
+
 def _mutual(fws, first, theta=None):
     """school_wake_velocity of the evaluators' trees: (u, w) at each wake's nodes first.. and
     at two off-wake targets."""
@@ -63,7 +71,8 @@ def _mutual(fws, first, theta=None):
     school_wake_velocity(src.wx, src.wz, src.gamma, src.node_off, src.n_nodes,
                          np.array(first, dtype=np.int64), src.leaf, src.lvl_off, src.offsets,
                          src.blk_off, src.cen, src.rad, src.mom, th, src.cutoff, src.delta,
-                         fws[0].order, fws[0]._binom, *tips, u, w, tu, tw)
+                         fws[0].order, fws[0]._binom, *tips, *_no_bodies(src.wx.shape[0]), u, w,
+                         tu, tw)
     sets = [(u[a + f:b], w[a + f:b]) for a, b, f in zip(src.node_off[:-1], src.node_off[1:],
                                                           first)]
     return sets, tips, (tu, tw)
@@ -186,7 +195,8 @@ def test_cross_body_velocity_is_body_far_velocity():
         px, pz, sel, np.array([f.zc for f in fars]), np.array([3.0 * f.r_body for f in fars]),
         np.stack([f.mom_s for f in fars]), np.stack([f.mom_g for f in fars]),
         np.stack([f.mom_c for f in fars]), np.full(3, DELTA), np.array([t[0] for t in tips]),
-        np.array([t[1] for t in tips]), np.array([t[2] for t in tips]), u, w)
+        np.array([t[1] for t in tips]), np.array([t[2] for t in tips]),
+        np.zeros((2, 0), dtype=np.bool_), u, w)
     ur = np.zeros(px.shape[0])
     wr = np.zeros(px.shape[0])
     for k, b in enumerate(sel):
@@ -257,8 +267,12 @@ def test_one_call_per_step_is_the_per_pair_path(monkeypatch):
     * the compiled path (body_multipoles, school_body_velocity, school_wake_velocity) against
       the per-pair sum of induced_velocity: relative rms difference < 1e-3 at every target set
       (each has the fast wake's 2-4e-4 error, on other cells; measured 3e-6 to 9e-5);
-    * with the wakes' circulations zeroed (the bodies and TE-panel tips alone): 1e-13 of the
-      largest velocity (the same series and kernels in another order);
+    * with the wakes' circulations zeroed (the bodies and TE-panel tips alone): the bodies'
+      far fields go into the wake cells that accept them (school_wakes), relative rms
+      difference < 1e-3 (the expansion and the dropped Krasny correction, at most
+      (delta / cutoff)^2 = 1/144 of a body's vortex term; measured 1e-4), and with theta = 0
+      (no cell accepted) 1e-13 of the largest velocity (the same series and kernels in
+      another order: the covered nodes are exactly those left out of the series);
     * the per-set loop it falls back to: the per-pair numbers to 1e-13 (the same evaluations
       added in another order)."""
     import panelsim.school_rollup as sr
@@ -281,8 +295,15 @@ def test_one_call_per_step_is_the_per_pair_path(monkeypatch):
     for s in sims:
         s.wake.gamma[:] = 0.0
         s.wake_model.update(s.wake)
-    one = sr.school_rollup(sims, targets, first=first)
     pairs = sr.school_rollup(sims, targets, combine=False)
+    one = sr.school_rollup(sims, targets, first=first)
+    for a, c in zip(one, pairs):
+        rms = np.sqrt(np.mean(c[0] ** 2 + c[1] ** 2))
+        diff = np.sqrt(np.mean((a[0] - c[0]) ** 2 + (a[1] - c[1]) ** 2))
+        assert 1e-8 * rms < diff < 1e-3 * rms     # expanded (not summed) at the far cells
+    for fw in evs:
+        fw.theta = 0.0
+    one = sr.school_rollup(sims, targets, first=first)
     for a, c in zip(one, pairs):
         scale = np.abs(np.r_[c[0], c[1]]).max()
         assert scale > 0.0
