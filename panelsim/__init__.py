@@ -6,6 +6,14 @@ try:
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0+unknown"
 
+from pathlib import Path as _Path
+
+from .numba_cache import drop_stale_caches as _drop_stale_caches
+
+# before any kernel is loaded from Numba's cache (panelsim.numba_cache: a cache is checked
+# against its own file only, not against the callees it compiled in)
+_drop_stale_caches(_Path(__file__).resolve().parent)
+
 from . import io  # noqa: F401  (panelsim.io.write_dataset etc.)
 from .errors import NotConvergedError, ParameterError, SolverDivergenceError
 from .params import Numerics, PrescribedCase, SwimmerCase

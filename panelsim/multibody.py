@@ -92,6 +92,8 @@ class SchoolSimulation:
         self._t_off = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
         self._delta = np.array([s.wake_model.delta for s in sims])
         self._system_cache = {}
+        # rigid bodies: a placed body's panels are its section's (up to round-off)
+        self._longest = [float(s.body.section.length.max()) for s in sims]
 
     def _onset_sources(self, px, pz, tips):
         """Every body's free sheet as Gaussian-core vortices (nodes 0..n-1 and the newest
@@ -168,7 +170,7 @@ class SchoolSimulation:
                                         float(mo.theta_dot), -st.U, 0.0, st.pivot,
                                         float(mo.h_dot)))
         boxes = [(p.x.min(), p.x.max(), p.z.min(), p.z.max()) for p in poses]
-        check_no_overlap(poses, boxes=boxes)
+        check_no_overlap(poses, boxes=boxes, longest=self._longest)
         for j, sim in enumerate(sims):
             if sim.numerics.rollup and sim.wake.n:
                 self._push_frozen_out(j, poses, boxes)
@@ -392,12 +394,14 @@ def body_loads(rho, dt, W, mu, mu1, mu2, n_history, sigma, uex, uez, dphi_dt, vx
         moment += (mz[k] - pivot_z) * fjx - (mx[k] - pivot_x) * fjz
     return fx, fz, -power, moment
 
-def check_no_overlap(poses, where="step", boxes=None):
+def check_no_overlap(poses, where="step", boxes=None, longest=None):
     """Raise OverlapError if two bodies overlap or come closer than one panel length (the
     larger body's longest panel): there the panel influences of one body at the other's
     collocation points are no longer resolved, and bodies that close are colliding.
-    boxes: the bodies' (x_min, x_max, z_min, z_max), if the caller has them."""
-    longest = [np.hypot(np.diff(p.x), np.diff(p.z)).max() for p in poses]
+    boxes: the bodies' (x_min, x_max, z_min, z_max), longest: their longest panels (m), if
+    the caller has them."""
+    if longest is None:
+        longest = [np.hypot(np.diff(p.x), np.diff(p.z)).max() for p in poses]
     if boxes is None:
         boxes = [(p.x.min(), p.x.max(), p.z.min(), p.z.max()) for p in poses]
     for i in range(len(poses)):

@@ -251,6 +251,7 @@ def _combined_compiled(sims, targets, first):
                          src.leaf, src.lvl_off, src.offsets, src.blk_off, src.cen, src.rad,
                          src.mom, src.theta, src.cutoff, src.delta, p, trees_fw[0]._binom,
                          tip_x, tip_z, zc, r_body, 1j * mom_s + mom_g,
+                         np.array([fw.near_cutoff * fw.delta for fw in evs]),
                          _body_binomial(FAR_ORDER + p), covered, un, wn, tip_u, tip_w)
     school_body_velocity(cat([px for px, _ in targets]), cat([pz for _, pz in targets]), t_off,
                          np.arange(M, dtype=np.int64), zc, 3.0 * r_body, mom_s, mom_g, mom_c,

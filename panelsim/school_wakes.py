@@ -20,7 +20,8 @@ node's velocity always uses the core of the node that induces it.
 The same traversal takes the bodies' far fields (three or more bodies): a body's multipole
 (fastwake.body_far_field, about its centre, radius r_b) goes into the local expansion of every
 wake cell that it accepts by the fast wake's rule, (r_b + r_cell) < theta d and
-d - (r_b + r_cell) >= cutoff, its own wake's included, and the downward pass evaluates it with
+d - (r_b + r_cell) >= cutoff (the larger of the wake's and the body's own wake's), its own
+wake's included, and the downward pass evaluates it with
 the wakes' own; the cells' nodes are marked as covered, and school_cross.school_body_velocity
 leaves them out (the nearer nodes keep its series and exact panel sums). The series' Krasny
 correction is dropped there, as for an accepted wake cell (every node at least cutoff away:
@@ -293,9 +294,9 @@ def _m2l_body(coef, dz, binom, cs, loc):
 
 
 @njit(**_HOT)
-def _body_into_wake(b, s, body_cen, body_rad, body_coef, node_off, n_nodes, first, leaf,
-                    lvl_off, offsets, blk_off, cen, rad, theta, cutoff, body_binom, cs, loc,
-                    has_loc, covered):
+def _body_into_wake(b, s, body_cen, body_rad, body_coef, body_cutoff, node_off, n_nodes, first,
+                    leaf, lvl_off, offsets, blk_off, cen, rad, theta, cutoff, body_binom, cs,
+                    loc, has_loc, covered):
     """Body b's far field into the local expansions of the cells of wake s it accepts (module
     docstring), top down; their nodes are marked in covered[b]."""
     n = n_nodes[s]
@@ -303,6 +304,7 @@ def _body_into_wake(b, s, body_cen, body_rad, body_coef, node_off, n_nodes, firs
     o = node_off[s]
     zb = body_cen[b]
     rb = body_rad[b]
+    cut = max(cutoff[s], body_cutoff[b])
     stL = np.empty(_STACK, dtype=np.int64)
     stK = np.empty(_STACK, dtype=np.int64)
     stL[0] = root_level(n, L)
@@ -320,7 +322,7 @@ def _body_into_wake(b, s, body_cen, body_rad, body_coef, node_off, n_nodes, firs
         dz = cen[c] - zb
         d = abs(dz)
         rr = rb + rad[c]
-        if rr < theta[s] * d and d - rr >= cutoff[s]:
+        if rr < theta[s] * d and d - rr >= cut:
             _m2l_body(body_coef[b], dz, body_binom, cs, loc[c])
             has_loc[c] = True
             covered[b, o + s0:o + s1] = True
@@ -334,10 +336,10 @@ def _body_into_wake(b, s, body_cen, body_rad, body_coef, node_off, n_nodes, firs
 @njit(cache=True)
 def school_wake_velocity(wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_off, offsets,
                          blk_off, cen, rad, mom, theta, cutoff, delta, p, binom, tip_x, tip_z,
-                         body_cen, body_rad, body_coef, body_binom, covered, out_u, out_w,
-                         tip_u, tip_w):
+                         body_cen, body_rad, body_coef, body_cutoff, body_binom, covered,
+                         out_u, out_w, tip_u, tip_w):
     """ADD the velocity of every wake's nodes at every wake's active nodes and TE-panel tips,
-    and of the given bodies' far fields at the cells of the other wakes that accept them.
+    and of the given bodies' far fields at the wake cells that accept them.
 
     Parameters
     ----------
@@ -353,8 +355,10 @@ def school_wake_velocity(wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_off,
     tip_x, tip_z : (T,) further targets off the wakes (the TE-panel tips), m: exact sums.
     body_cen : (B,) complex body centres, m; body_rad : (B,) radii, m; body_coef : (B, Q)
         complex, each body's far field 2 pi i (u - i w) = sum_q body_coef_q (Z - Z_B)^-(q+1)
-        (i A_q + B_q of fastwake.body_multipole); body_binom : binomial table of size
-        >= Q + p - 1. B = 0: no bodies.
+        (i A_q + B_q of fastwake.body_multipole); body_cutoff : (B,) the near cutoff of each
+        body's own wake (m: its Krasny core sets the correction dropped), the larger of it and
+        the target wake's applies; body_binom : binomial table of size >= Q + p - 1.
+        B = 0: no bodies.
     covered : (B, len(wx)) bool, set True at the nodes of the cells body b entered (the
         caller leaves its series out there).
     out_u, out_w : like wx, ADDed at the active nodes (the frozen ones get partial sums: do
@@ -380,9 +384,9 @@ def school_wake_velocity(wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_off,
     for b in range(body_cen.shape[0]):
         for s in range(S):
             if n_nodes[s]:
-                _body_into_wake(b, s, body_cen, body_rad, body_coef, node_off, n_nodes, first,
-                                leaf, lvl_off, offsets, blk_off, cen, rad, theta, cutoff,
-                                body_binom, cs_body, loc, has_loc, covered)
+                _body_into_wake(b, s, body_cen, body_rad, body_coef, body_cutoff, node_off,
+                                n_nodes, first, leaf, lvl_off, offsets, blk_off, cen, rad, theta,
+                                cutoff, body_binom, cs_body, loc, has_loc, covered)
     for s in range(S):
         if n_nodes[s]:
             _downward(s, wx, wz, node_off, n_nodes, first, leaf, lvl_off, offsets, blk_off,

@@ -54,7 +54,7 @@ def _no_bodies(n):
     """school_wake_velocity's body arguments for no bodies (n wake nodes)."""
     from panelsim.school_cross import FAR_ORDER
     return (np.zeros(0, dtype=np.complex128), np.zeros(0),
-            np.zeros((0, FAR_ORDER), dtype=np.complex128), np.zeros((1, 1)),
+            np.zeros((0, FAR_ORDER), dtype=np.complex128), np.zeros(0), np.zeros((1, 1)),
             np.zeros((0, n), dtype=np.bool_))
 
 
