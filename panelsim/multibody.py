@@ -29,8 +29,9 @@ Where the pair terms are computed (docs/method.md §7, Coupled solve and Cost):
   Gaussian core;
 * the rollup (panelsim.school_rollup): two bodies, velocity.induced_velocity for every pair,
   bit for bit, with each body's multipole and each target set's tree made once per step; three
-  or more, the bodies' terms in one compiled call and every wake on every wake in one mutual
-  dual-tree traversal (panelsim.school_wakes: each pair of wakes once for both directions).
+  or more, every wake on every wake, and every body's far field at the wake cells far enough
+  from it, in one mutual dual-tree traversal (panelsim.school_wakes: each pair of wakes once
+  for both directions), the bodies' other terms in one compiled call.
 """
 from __future__ import annotations
 

@@ -3,10 +3,12 @@ panelsim.school_rollup for three or more bodies.
 
 cross_body_velocity: every body's multipole series (fastwake.body_far_field) vectorised over
 the targets, and its TE-panel tip. school_body_velocity: every body's far field, tip and exact
-near-field panel sums at every target set of a step in one call. body_multipoles: every body's
-far-field moments in one call. Same series and kernels as the per-pair path (BodyFarField,
-kernels.body_induced_velocity), so the numbers differ from it by round-off only. The wakes'
-terms are panelsim.school_wakes. Lengths in m, velocities in m/s.
+near-field panel sums at every target set of a step in one call, except at the wake nodes
+where school_wakes.school_wake_velocity took the body's far field (``covered``).
+body_multipoles: every body's far-field moments in one call. Same series and kernels as the
+per-pair path (BodyFarField, kernels.body_induced_velocity), so at the nodes they evaluate the
+numbers differ from it by round-off only. The wakes' terms are panelsim.school_wakes. Lengths
+in m, velocities in m/s.
 """
 from __future__ import annotations
 

@@ -15,15 +15,19 @@ induced_velocity (the direct wake model goes through induced_velocity itself).
 With three or more bodies (:func:`school_rollup` with ``combine``) the step goes through
 three compiled calls instead of one evaluation per pair, when every wake is a fast wake with a
 source tree (the usual case; else the per-set loop of :func:`_school_rollup_combined`):
-* school_cross.body_multipoles and school_cross.school_body_velocity: every body's multipole
-  series (vectorised over the targets beyond its far-field radius), its TE-panel tip and its
-  exact panel sums at the nearer targets, at every target set: the per-pair numbers to
-  round-off;
+* school_cross.body_multipoles: every body's multipole;
 * school_wakes.school_wake_velocity: every wake on every wake (its own included) in one mutual
   dual-tree traversal over the wakes' chain trees. One traversal serves both directions of a
   pair, so each exact leaf pair's distances are computed once for the two wakes; its error is
   the fast wake's (the same expansions, acceptance rule and exact kernel), only the cells
-  differ, so it differs from the per-pair sum at that level (~1e-4), not by round-off.
+  differ, so it differs from the per-pair sum at that level (~1e-4), not by round-off. The
+  bodies' multipoles go into the local expansions of the wake cells they accept by the same
+  rule (multipole to local, the series' Krasny correction dropped as for a wake cell), whose
+  nodes are marked covered;
+* school_cross.school_body_velocity: at the nodes not covered, every body's multipole series
+  (vectorised over the targets beyond its far-field radius) and its exact panel sums at the
+  nearer targets, and every TE-panel tip at all targets: there the per-pair numbers to
+  round-off.
 Two bodies keep the per-pair path bit for bit (the lone body's own-wake terms).
 Lengths in m, velocities in m/s.
 """

@@ -21,12 +21,11 @@ The same traversal takes the bodies' far fields (three or more bodies): a body's
 (fastwake.body_far_field, about its centre, radius r_b) goes into the local expansion of every
 wake cell that it accepts by the fast wake's rule, (r_b + r_cell) < theta d and
 d - (r_b + r_cell) >= cutoff (the larger of the wake's and the body's own wake's), its own
-wake's included, and the downward pass evaluates it with
-the wakes' own; the cells' nodes are marked as covered, and school_cross.school_body_velocity
-leaves them out (the nearer nodes keep its series and exact panel sums). The series' Krasny
-correction is dropped there, as for an accepted wake cell (every node at least cutoff away:
-relative delta^2 / cutoff^2 at most).
-Lengths in m, circulations in m^2/s, velocities in m/s.
+wake's cells included, and the downward pass evaluates it with the wakes' own. The cells'
+nodes are marked as covered, and school_cross.school_body_velocity leaves them out (the nearer
+nodes keep the body's series and exact panel sums). The series' Krasny correction is dropped
+there, as for an accepted wake cell (every node at least cutoff away: relative
+delta^2 / cutoff^2 at most). Lengths in m, circulations in m^2/s, velocities in m/s.
 """
 from __future__ import annotations
 

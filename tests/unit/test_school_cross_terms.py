@@ -7,7 +7,8 @@ frozen nodes sources only, each source's own core), with the fast wake's setting
 fast wake's accuracy. school_cross.cross_body_velocity sums body_far_velocity's series for
 several bodies with the terms vectorised over targets: equal to it to round-off, and it hands
 back the targets inside a body's far-field radius. A whole step (school_rollup) agrees with the
-per-pair path to the fast wake's accuracy.
+per-pair path to the fast wake's accuracy, also its bodies' terms alone (their far fields go
+into the wake cells that accept them: the fast wake's rule); with theta = 0 to round-off.
 """
 import numpy as np
 
