@@ -267,13 +267,13 @@ def test_one_call_per_step_is_the_per_pair_path(monkeypatch):
     """Three bodies with trees, a whole step of the rollup:
     * the compiled path (body_multipoles, school_body_velocity, school_wake_velocity) against
       the per-pair sum of induced_velocity: relative rms difference < 1e-3 at every target set
-      (each has the fast wake's 2-4e-4 error, on other cells; measured 3e-6 to 9e-5);
+      (each has the fast wake's 2-4e-4 error, on other cells; measured 6-9e-5);
     * with the wakes' circulations zeroed (the bodies and TE-panel tips alone): the bodies'
       far fields go into the wake cells that accept them (school_wakes), relative rms
       difference < 1e-3 (the expansion and the dropped Krasny correction, at most
-      (delta / cutoff)^2 = 1/144 of a body's vortex term; measured 1e-4), and with theta = 0
-      (no cell accepted) 1e-13 of the largest velocity (the same series and kernels in
-      another order: the covered nodes are exactly those left out of the series);
+      (delta / cutoff)^2 = 1/144 of a body's vortex term; measured 2.2-2.8e-4), and with
+      theta = 0 (no cell accepted) 1e-13 of the largest velocity (the same series and kernels
+      in another order: the covered nodes are exactly those left out of the series);
     * the per-set loop it falls back to: the per-pair numbers to 1e-13 (the same evaluations
       added in another order)."""
     import panelsim.school_rollup as sr
