@@ -21,7 +21,7 @@ The same traversal takes the bodies' far fields (three or more bodies): a body's
 (fastwake.body_far_field, about its centre, radius r_b) goes into the local expansion of every
 wake cell that it accepts by the fast wake's rule, (r_b + r_cell) < theta d and
 d - (r_b + r_cell) >= cutoff (the larger of the wake's and the body's own wake's), its own
-wake's cells included, and the downward pass evaluates it with the wakes' own. The cells'
+wake's cells included, on the downward pass, which evaluates it with the wakes' own. The cells'
 nodes are marked as covered, and school_cross.school_body_velocity leaves them out (the nearer
 nodes keep the body's series and exact panel sums). The series' Krasny correction is dropped
 there, as for an accepted wake cell (every node at least cutoff away: relative
@@ -231,47 +231,6 @@ def _traverse_pair(sa, sb, wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_of
 
 
 @njit(**_HOT)
-def _downward(s, wx, wz, node_off, n_nodes, first, leaf, lvl_off, offsets, blk_off, cen, cs,
-              loc, has_loc, out_u, out_w):
-    """Wake s's local expansions shifted down its chain tree (L2L) and evaluated at its
-    active nodes (L2P), ADDed to out_u, out_w, m/s."""
-    n = n_nodes[s]
-    L = leaf[s]
-    o = node_off[s]
-    stL = np.empty(_STACK, dtype=np.int64)
-    stK = np.empty(_STACK, dtype=np.int64)
-    stL[0] = root_level(n, L)
-    stK[0] = 0
-    top = 1
-    while top > 0:
-        top -= 1
-        l = stL[top]
-        k = stK[top]
-        s0 = k * (L << l)
-        s1 = min(s0 + (L << l), n)
-        if s0 >= n or s1 <= first[s]:
-            continue
-        b = blk_off[s] + offsets[lvl_off[s] + l] + k
-        if l > 0:
-            for c in range(2):
-                if (2 * k + c) * (L << (l - 1)) >= n:
-                    continue
-                if has_loc[b]:
-                    bc = blk_off[s] + offsets[lvl_off[s] + l - 1] + 2 * k + c
-                    _l2l(loc[b], cen[bc] - cen[b], cs, loc[bc])
-                    has_loc[bc] = True
-                stL[top] = l - 1
-                stK[top] = 2 * k + c
-                top += 1
-        elif has_loc[b]:
-            zb = cen[b]
-            for i in range(max(s0, first[s]), s1):
-                v = _horner(loc[b], complex(wx[o + i], wz[o + i]) - zb)
-                out_u[o + i] += v.imag / TWO_PI
-                out_w[o + i] += v.real / TWO_PI
-
-
-@njit(**_HOT)
 def _m2l_body(coef, dz, binom, cs, loc):
     """Add to loc (p,) the local expansion about Z_T of a body's far field
     F(Z) = sum_q coef_q (Z - Z_B)^-(q+1), q < Q; dz = Z_T - Z_B:
@@ -293,21 +252,24 @@ def _m2l_body(coef, dz, binom, cs, loc):
 
 
 @njit(**_HOT)
-def _body_into_wake(b, s, body_cen, body_rad, body_coef, body_cutoff, node_off, n_nodes, first,
-                    leaf, lvl_off, offsets, blk_off, cen, rad, theta, cutoff, body_binom, cs,
-                    loc, has_loc, covered):
-    """Body b's far field into the local expansions of the cells of wake s it accepts (module
-    docstring), top down; their nodes are marked in covered[b]."""
+def _downward(s, wx, wz, node_off, n_nodes, first, leaf, lvl_off, offsets, blk_off, cen, rad,
+              theta, cutoff, body_cen, body_rad, body_coef, body_cutoff, body_binom, cs,
+              cs_body, loc, has_loc, covered, out_u, out_w):
+    """Wake s's local expansions shifted down its chain tree (L2L) and evaluated at its
+    active nodes (L2P), ADDed to out_u, out_w, m/s. On the way down, every body's far field
+    goes into the first cell of each branch that accepts it (module docstring), whose nodes
+    are then marked in covered[b]: a stack entry carries the bodies not yet taken above it."""
     n = n_nodes[s]
     L = leaf[s]
     o = node_off[s]
-    zb = body_cen[b]
-    rb = body_rad[b]
-    cut = max(cutoff[s], body_cutoff[b])
+    B = body_cen.shape[0]
     stL = np.empty(_STACK, dtype=np.int64)
     stK = np.empty(_STACK, dtype=np.int64)
+    st_open = np.empty((_STACK, B), dtype=np.bool_)
     stL[0] = root_level(n, L)
     stK[0] = 0
+    st_open[0, :] = True
+    open_b = np.empty(B, dtype=np.bool_)
     top = 1
     while top > 0:
         top -= 1
@@ -317,19 +279,36 @@ def _body_into_wake(b, s, body_cen, body_rad, body_coef, body_cutoff, node_off, 
         s1 = min(s0 + (L << l), n)
         if s0 >= n or s1 <= first[s]:
             continue
-        c = blk_off[s] + offsets[lvl_off[s] + l] + k
-        dz = cen[c] - zb
-        d = abs(dz)
-        rr = rb + rad[c]
-        if rr < theta[s] * d and d - rr >= cut:
-            _m2l_body(body_coef[b], dz, body_binom, cs, loc[c])
-            has_loc[c] = True
-            covered[b, o + s0:o + s1] = True
-        elif l > 0:
-            for ch in range(2):
+        b = blk_off[s] + offsets[lvl_off[s] + l] + k
+        open_b[:] = st_open[top]
+        for j in range(B):
+            if open_b[j]:
+                dz = cen[b] - body_cen[j]
+                d = abs(dz)
+                rr = body_rad[j] + rad[b]
+                if rr < theta[s] * d and d - rr >= max(cutoff[s], body_cutoff[j]):
+                    _m2l_body(body_coef[j], dz, body_binom, cs_body, loc[b])
+                    has_loc[b] = True
+                    covered[j, o + s0:o + s1] = True
+                    open_b[j] = False
+        if l > 0:
+            for c in range(2):
+                if (2 * k + c) * (L << (l - 1)) >= n:
+                    continue
+                if has_loc[b]:
+                    bc = blk_off[s] + offsets[lvl_off[s] + l - 1] + 2 * k + c
+                    _l2l(loc[b], cen[bc] - cen[b], cs, loc[bc])
+                    has_loc[bc] = True
                 stL[top] = l - 1
-                stK[top] = 2 * k + ch
+                stK[top] = 2 * k + c
+                st_open[top] = open_b
                 top += 1
+        elif has_loc[b]:
+            zb = cen[b]
+            for i in range(max(s0, first[s]), s1):
+                v = _horner(loc[b], complex(wx[o + i], wz[o + i]) - zb)
+                out_u[o + i] += v.imag / TWO_PI
+                out_w[o + i] += v.real / TWO_PI
 
 
 @njit(cache=True)
@@ -380,16 +359,11 @@ def school_wake_velocity(wx, wz, gamma, node_off, n_nodes, first, leaf, lvl_off,
                            offsets, blk_off, cen, rad, mom, theta, cutoff, delta, p, binom, cs,
                            loc, has_loc, acc_u, acc_w)
     cs_body = np.empty(body_coef.shape[1], dtype=np.complex128)
-    for b in range(body_cen.shape[0]):
-        for s in range(S):
-            if n_nodes[s]:
-                _body_into_wake(b, s, body_cen, body_rad, body_coef, body_cutoff, node_off,
-                                n_nodes, first, leaf, lvl_off, offsets, blk_off, cen, rad, theta,
-                                cutoff, body_binom, cs_body, loc, has_loc, covered)
     for s in range(S):
         if n_nodes[s]:
             _downward(s, wx, wz, node_off, n_nodes, first, leaf, lvl_off, offsets, blk_off,
-                      cen, cs, loc, has_loc, acc_u, acc_w)
+                      cen, rad, theta, cutoff, body_cen, body_rad, body_coef, body_cutoff,
+                      body_binom, cs, cs_body, loc, has_loc, covered, acc_u, acc_w)
     for s in range(S):
         o = node_off[s]
         for i in range(o + first[s], o + n_nodes[s]):
