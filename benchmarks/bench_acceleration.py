@@ -1,4 +1,4 @@
-"""Cycles to steady state, plain coupling vs speed restarts (panelsim.steady_state), on a subset.
+"""Cycles to steady state, plain coupling vs speed restarts (panelsim.runs.steady_state), on a subset.
 
     python benchmarks/bench_acceleration.py [--N 50] [--cases subset|full8|LIST] [--tight]
                                             [--committed results/sweep.nc] [--json out.json]

@@ -7,8 +7,8 @@
 
 Every case runs twice, one run after the other in this process: the plain path (``acceleration
 = "none"``, no wake merging, the treecode's defaults: the seed study's numerics) and the new path
-(``--new-acceleration``, panelsim.steady_state; ``merge_spacing = --new-merge-spacing`` delta,
-panelsim.wake_merge; the exact-kernel radius for wake targets ``--new-near-cutoff`` delta,
+(``--new-acceleration``, panelsim.runs.steady_state; ``merge_spacing = --new-merge-spacing`` delta,
+panelsim.flow.wake_merge; the exact-kernel radius for wake targets ``--new-near-cutoff`` delta,
 docs/method.md §2.7 and §2.10), to the seed's steady-state criterion (tolerance 1e-4,
 steady_cycles 2, min_cycles 3) from u0. ``--fixed-cycles K`` instead runs exactly K cycles
 (tolerance 0, no speed restarts: a throughput measurement). The default cases are the dense-wake
@@ -35,7 +35,7 @@ def run_case(kw, near_cutoff=None):
     """simulate(SwimmerCase(**kw)) with the wake targets' exact-kernel radius ``near_cutoff``
     delta (None: the Numerics default); returns (dataset, wall seconds)."""
     import panelsim
-    import panelsim.simulation as simmod
+    import panelsim.flow.simulation as simmod
 
     orig = simmod.wake_model
     if near_cutoff is not None:

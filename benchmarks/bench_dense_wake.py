@@ -51,7 +51,7 @@ def main():
     import numpy as np
 
     import panelsim
-    import panelsim.simulation as simmod
+    import panelsim.flow.simulation as simmod
 
     numba.set_num_threads(1)
     orig_model = simmod.wake_model

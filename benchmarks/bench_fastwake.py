@@ -1,4 +1,4 @@
-"""Time per evaluation of the wake's influence: fast (panelsim.fastwake) vs direct (kernels).
+"""Time per evaluation of the wake's influence: fast (panelsim.flow.fastwake) vs direct (kernels).
 
 One evaluation = what the solver needs from the wake each time step:
   update of the tree (the active nodes moved) + Krasny-blob velocity of all N_w nodes at the
@@ -56,7 +56,7 @@ def main():
 
     from synthetic_wake import synthetic_wake
 
-    from panelsim.fastwake import FastWake, body_induced_velocity_fast
+    from panelsim.flow.fastwake import FastWake, body_induced_velocity_fast
     from panelsim.kernels import blob_velocity, body_induced_velocity, chain_potential
 
     if args.threads:

@@ -6,7 +6,7 @@
 same N). In a plain run near steady state the cycle-mean C_T,net is a function of the cycle-mean
 speed alone (the slow mode changes U by < 1 % per cycle): C_qs(U) = a + b ln(U / U*), fitted to
 the reference's cycles from the 4th on within 5 % of U*. Each case is run again with ONE speed
-restart (the one-point estimate after cycle 2, panelsim.steady_state) and then --after plain
+restart (the one-point estimate after cycle 2, panelsim.runs.steady_state) and then --after plain
 cycles. For cycle k after the restart the table gives
 
     memory_k = (C_T,net,k - C_qs(U_k)) / |C_qs(U_before) - C_qs(U_after)|,
@@ -30,8 +30,8 @@ def main():
     args = ap.parse_args()
 
     import panelsim
-    import panelsim.swimmer as sw
-    from panelsim.steady_state import NewtonSpeedRestart
+    import panelsim.runs.swimmer as sw
+    from panelsim.runs.steady_state import NewtonSpeedRestart
 
     refs = json.load(open(args.reference))
     if args.cases:

@@ -38,9 +38,9 @@ import numpy as np  # noqa: E402  (after the BLAS thread setting)
 from numba import get_num_threads  # noqa: E402
 
 from panelsim import PrescribedCase, SchoolMember  # noqa: E402
-from panelsim.case_gait import case_gait, case_section  # noqa: E402
-from panelsim.multibody import BodyState, SchoolSimulation  # noqa: E402
-from panelsim.simulation import Simulation  # noqa: E402
+from panelsim.motion.case_gait import case_gait, case_section  # noqa: E402
+from panelsim.school.multibody import BodyState, SchoolSimulation  # noqa: E402
+from panelsim.flow.simulation import Simulation  # noqa: E402
 
 
 def _bodies(M, N, spacing=2.0):

@@ -33,14 +33,14 @@ import numpy as np  # noqa: E402
 
 
 class Swimmer:
-    """The loose-coupling loop of panelsim.swimmer.simulate around one Simulation."""
+    """The loose-coupling loop of panelsim.runs.swimmer.simulate around one Simulation."""
 
     def __init__(self, case, wake_method, freeze_distance):
-        from panelsim.geometry import teardrop
-        from panelsim.kinematics import PitchKinematics
+        from panelsim.body.geometry import teardrop
+        from panelsim.motion.kinematics import PitchKinematics
         from panelsim.params import Numerics
-        from panelsim.simulation import Simulation
-        from panelsim.swimmer import scaling_initial_speed
+        from panelsim.flow.simulation import Simulation
+        from panelsim.runs.swimmer import scaling_initial_speed
 
         self.case = case
         self.kin = PitchKinematics(case.A_star, case.f, case.DC, case.envelope_m)
@@ -57,7 +57,7 @@ class Swimmer:
 
     def step(self):
         """One time step; returns the wall time (s) of solve + advance_wake alone."""
-        from panelsim.forces import drag_law
+        from panelsim.flow.forces import drag_law
 
         t = self.n * self.dt
         th, thd, _ = self.kin(t)

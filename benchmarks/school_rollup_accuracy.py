@@ -16,10 +16,10 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402  (after the BLAS thread setting)
 
-import panelsim.multibody as mb  # noqa: E402
+import panelsim.school.multibody as mb  # noqa: E402
 from panelsim import PrescribedCase  # noqa: E402
-from panelsim.case_gait import case_gait, case_section  # noqa: E402
-from panelsim.simulation import Simulation  # noqa: E402
+from panelsim.motion.case_gait import case_gait, case_section  # noqa: E402
+from panelsim.flow.simulation import Simulation  # noqa: E402
 
 LAYOUTS = {"tandem 0.5 c": [(1.5 * k, 0.0) for k in range(4)],    # chords; chord 1 c + gap
            "side by side 1 c": [(0.0, 1.0 * k) for k in range(4)]}

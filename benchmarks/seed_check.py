@@ -22,8 +22,8 @@ import xarray as xr  # noqa: E402  (after the BLAS thread setting)
 import yaml  # noqa: E402
 
 from panelsim import simulate  # noqa: E402
-from panelsim.cases import case_table, swimmer_case  # noqa: E402
-from panelsim.config import effective_config  # noqa: E402
+from panelsim.study.case_table import case_table, swimmer_case  # noqa: E402
+from panelsim.study.config import effective_config  # noqa: E402
 
 DEFAULT_CASES = ["Li0.080_f1.00_DC0.50_A0.50", "Li0.040_f1.00_DC1.00_A0.70",
                  "Li0.040_f1.00_DC0.20_A0.70", "Li0.400_f0.60_DC1.00_A0.30"]

@@ -23,12 +23,12 @@ __all__ = [
     "Numerics", "PrescribedCase", "SwimmerCase",
 ]
 
-from .prescribed import simulate_prescribed, steady_solve  # noqa: E402
+from .runs.prescribed import simulate_prescribed, steady_solve  # noqa: E402
 
 __all__ += ["simulate_prescribed", "steady_solve"]
-from .swimmer import simulate  # noqa: E402
+from .runs.swimmer import simulate  # noqa: E402
 
 __all__ += ["simulate"]
-from .school import SchoolCase, SchoolMember, simulate_school  # noqa: E402
+from .school.simulate import SchoolCase, SchoolMember, simulate_school  # noqa: E402
 
 __all__ += ["SchoolCase", "SchoolMember", "simulate_school"]

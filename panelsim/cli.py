@@ -183,7 +183,7 @@ def _add_school(sub):
     p.add_argument("--config", required=True,
                    help="YAML: a list of bodies (kind: swimmer|prescribed, x0, z0 in chords, "
                         "phase_deg, mirror, case fields), or a mapping with bodies, wall_z, "
-                        "gap_tolerance, max_cycles (panelsim.school_config)")
+                        "gap_tolerance, max_cycles (panelsim.school.config)")
     p.add_argument("--reference", action="store_true",
                    help="also run each swimmer alone: CoT_alone and CoT_ratio")
     p.add_argument("--progress", action="store_true", help="one line per cycle per body")
@@ -218,29 +218,29 @@ def main(argv=None):
     try:
         io.check_output_path(args.output)   # before any work: a bad path costs nothing
         if args.command == "prescribed":
-            from .prescribed import simulate_prescribed
+            from .runs.prescribed import simulate_prescribed
 
             case = PrescribedCase(k=args.k, U=args.U, DC=args.DC, n_cycles=args.n_cycles,
                                   **_amplitude_kwargs(args), **_numerics_kwargs(args))
             ds = simulate_prescribed(case, progress=args.progress)
         elif args.command == "steady":
-            from .prescribed import steady_solve
+            from .runs.prescribed import steady_solve
 
             ds = steady_solve(args.airfoil, args.alpha_deg, args.N, args.epsilon, args.tau_deg,
                               args.thickness, args.chord)
         elif args.command == "school":
-            from .school import simulate_school
-            from .school_config import load_school_config
+            from .school.simulate import simulate_school
+            from .school.config import load_school_config
 
             ds = simulate_school(load_school_config(args.config), progress=args.progress,
                                  reference=args.reference)
         elif args.command == "animate":
-            from .plotting.animation import animate_file
+            from .post.plotting.animation import animate_file
 
             animate_file(args.case, args.output, fps=args.fps, frames=args.frames)
             return EXIT_OK
         else:
-            from .swimmer import simulate
+            from .runs.swimmer import simulate
 
             case = SwimmerCase(Li=args.Li, DC=args.DC, f=args.f, **_amplitude_kwargs(args),
                                u0=args.u0, max_cycles=args.max_cycles,

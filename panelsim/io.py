@@ -138,7 +138,7 @@ VARIABLES = {
     "envelope_m": ("1", "burst envelope sharpness m", "smoothing"),
     "snapshot": ("1", "wake snapshot index", ""),
     "wake_node": ("1", "wake node index at a snapshot", ""),
-    # gathered sweep, scaling-law and normalised files (panelsim.gather, scaling, normalise)
+    # gathered sweep, scaling-law and normalised files (panelsim.study.gather, scaling, normalise)
     "case": ("1", "case id", ""),
     "blocks": ("1", "names of the sweep blocks that contain the case", ""),
     "case_json": ("1", "case parameters as JSON (case identity)", ""),

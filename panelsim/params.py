@@ -83,10 +83,10 @@ EVEN = frozenset({"N"})
 CHOICES = {
     "wake_method": ("fast", "direct"),
     "acceleration": ("none", "newton"),
-    # open-ended: any NACA 4-digit code (checked by panelsim.sections.check_section_name)
+    # open-ended: any NACA 4-digit code (checked by panelsim.body.sections.check_section_name)
     "section": ("teardrop", "vandevooren", "nacaMPTT"),
 }
-#: u0 may also be this word (Garrick-based starting speed, panelsim.swimmer.scaling_initial_speed)
+#: u0 may also be this word (Garrick-based starting speed, panelsim.runs.swimmer.scaling_initial_speed)
 U0_WORDS = ("scaling",)
 
 #: the Numerics fields every case carries (tree_near_cutoff too; the other tree settings stay at
@@ -165,7 +165,7 @@ def check_value(name, value, kind):
         return bool(value)
     if kind == "str":
         if name == "section":          # any NACA 4-digit code: canonical name, e.g. 'naca0012'
-            from .sections import check_section_name
+            from .body.sections import check_section_name
 
             return check_section_name(value, "section")
         return check_choice(name, value)
@@ -241,7 +241,7 @@ class Numerics:
         "help": "far wake frozen beyond this many chords from the TE (fast method)",
         "flag": "--freeze-distance"})
     # opt-in (docs/method.md §2.10): same-sign runs of free nodes shorter than this many delta,
-    # older than 1 chord behind the TE, merged every 50 steps (panelsim.wake_merge); 0 = off
+    # older than 1 chord behind the TE, merged every 50 steps (panelsim.flow.wake_merge); 0 = off
     merge_spacing: float = field(default=0.0, metadata={
         "help": "merge dense wake nodes: run extent / delta (0: off)", "flag": "--merge-spacing"})
     tree_theta: float = field(default=0.6, metadata={
@@ -305,7 +305,7 @@ def _check_gait(case):
         raise ParameterError("gait_file", case.gait_file,
                              "alone: leave heave = 0 and pitch_deg = None (the file defines the "
                              "motion)")
-    from .case_gait import case_gait, is_seed_gait
+    from .motion.case_gait import case_gait, is_seed_gait
 
     if not is_seed_gait(case):
         object.__setattr__(case, "_gait_cache", case_gait(case))
@@ -327,7 +327,7 @@ _CaseNumerics = dataclasses.make_dataclass(
 class PrescribedCase(_GaitFields, _CaseNumerics):
     """A foil towed at constant speed U, pitching about its leading edge (the seed's gait) or
     moving with any gait and section of the gait fields (docs/method.md §6;
-    :mod:`panelsim.case_gait` says how A_star, heave, pitch_deg and gait_file combine).
+    :mod:`panelsim.motion.case_gait` says how A_star, heave, pitch_deg and gait_file combine).
 
     ``f = k U / chord`` must lie in RANGES['f'] (checked, naming k).
     """
@@ -390,7 +390,7 @@ def check_can_converge(case):
 @dataclass(frozen=True)
 class SwimmerCase(_GaitFields, _CaseNumerics):
     """The seed's self-propelled swimmer: virtual body with drag law + pitching teardrop, or
-    any gait and section of the gait fields (docs/method.md §6; see :mod:`panelsim.case_gait`)."""
+    any gait and section of the gait fields (docs/method.md §6; see :mod:`panelsim.motion.case_gait`)."""
 
     Li: float = 0.08
     A_star: float = 0.5
@@ -408,7 +408,7 @@ class SwimmerCase(_GaitFields, _CaseNumerics):
     min_cycles: int = 3              # ... and not before this many cycles (start-up transient)
     max_cycles: int = 400
     # steady-state acceleration: "none" (the seed's plain run) or "newton" speed restarts
-    # (panelsim.steady_state; docs/method.md §2.7)
+    # (panelsim.runs.steady_state; docs/method.md §2.7)
     acceleration: str = "none"
 
     def __post_init__(self):

@@ -103,12 +103,12 @@ def test_extreme_values_exit_2_with_one_line(tmp_path, args, param):
                                    ZeroDivisionError("float division by zero"),
                                    OverflowError("math range error")])
 def test_numerical_failures_exit_3_with_one_line(tmp_path, capsys, monkeypatch, error):
-    import panelsim.prescribed
+    import panelsim.runs.prescribed
 
     def fail(*a, **k):
         raise error
 
-    monkeypatch.setattr(panelsim.prescribed, "simulate_prescribed", fail)
+    monkeypatch.setattr(panelsim.runs.prescribed, "simulate_prescribed", fail)
     out = tmp_path / "x.nc"
     assert main(["prescribed", "--A-star", "0.5", "--k", "1", "-o", str(out)]) == 3
     lines = capsys.readouterr().err.strip().splitlines()

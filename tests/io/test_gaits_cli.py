@@ -11,9 +11,9 @@ import xarray as xr
 
 import panelsim
 from panelsim import ParameterError, PrescribedCase, SwimmerCase
-from panelsim.case_gait import case_a_star, case_gait, gait_id_suffix
+from panelsim.motion.case_gait import case_a_star, case_gait, gait_id_suffix
 from panelsim.cli import main
-from panelsim.kinematics import PitchKinematics
+from panelsim.motion.kinematics import PitchKinematics
 
 
 def _gait_csv(path, rows=33, closed=True, nan=False, t_back=False, T=0.5):

@@ -21,12 +21,12 @@ def _tiny():
 @pytest.fixture
 def no_simulation(monkeypatch):
     """Any simulation started fails the test: the path must be refused before that."""
-    import panelsim.prescribed
+    import panelsim.runs.prescribed
 
     def boom(*a, **k):
         raise AssertionError("simulation started before the output path was checked")
 
-    monkeypatch.setattr(panelsim.prescribed, "simulate_prescribed", boom)
+    monkeypatch.setattr(panelsim.runs.prescribed, "simulate_prescribed", boom)
 
 
 def _bad_paths(tmp_path):

@@ -1,4 +1,4 @@
-"""Speed restarts toward the self-propelled steady state (panelsim.steady_state)."""
+"""Speed restarts toward the self-propelled steady state (panelsim.runs.steady_state)."""
 import math
 
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 
 import panelsim
 from panelsim.errors import ParameterError
-from panelsim.steady_state import NewtonSpeedRestart, PlainApproach
+from panelsim.runs.steady_state import NewtonSpeedRestart, PlainApproach
 
 
 def _means(U, T, D):
@@ -117,12 +117,12 @@ def test_continuous_gait_extrapolated_means_match_the_tight_steady_state(continu
 
 
 def test_wake_merge_keeps_kelvin_first_moment_and_the_chain_consistent():
-    """Merging dense same-sign runs (panelsim.wake_merge) conserves total circulation and its
+    """Merging dense same-sign runs (panelsim.flow.wake_merge) conserves total circulation and its
     first moment to round-off, keeps gamma_j = mu[j-1] - mu[j] along the chain, and changes the
     far potential only at second order: (extent / r)^2 = (2.5e-4 / 0.5)^2 ~ 2.5e-7 relative,
     asserted at 1e-5."""
     from panelsim.kernels import chain_potential
-    from panelsim.wake_merge import merge_runs
+    from panelsim.flow.wake_merge import merge_runs
 
     rng = np.random.default_rng(3)
     n = 400
@@ -149,7 +149,7 @@ def test_wake_merge_keeps_kelvin_first_moment_and_the_chain_consistent():
 
 def test_wake_merging_is_off_by_default_and_leaves_the_case_identity():
     from panelsim.params import Numerics
-    from panelsim.wake_merge import NoMerge, WakeMerger, wake_merger
+    from panelsim.flow.wake_merge import NoMerge, WakeMerger, wake_merger
 
     assert isinstance(wake_merger(Numerics(), 0.07), NoMerge)
     assert "merge_spacing" not in panelsim.SwimmerCase().as_dict()
@@ -173,7 +173,7 @@ def test_merged_dense_wake_run_keeps_kelvin_and_the_speed():
     counts = {}
 
     def run(spacing):
-        import panelsim.simulation as simmod
+        import panelsim.flow.simulation as simmod
 
         orig = simmod.Simulation.advance_wake
 

@@ -1,8 +1,8 @@
 """Whole-run accuracy of the fast wake path with the default far-wake policy.
 
-The fast path (dual-tree multipole, panelsim.fastwake) plus the default far-wake policy (nodes
+The fast path (dual-tree multipole, panelsim.flow.fastwake) plus the default far-wake policy (nodes
 farther than ``freeze_distance`` chords from the trailing edge stop rolling up but keep inducing,
-panelsim.wake.WakeState.freeze_far_wake) must reproduce the exact direct computation
+panelsim.flow.wake.WakeState.freeze_far_wake) must reproduce the exact direct computation
 (wake_method="direct": no tree, no freezing) within 0.1 % in what a user sees:
 * the self-propelled swimmer Li = 0.08, A* = 0.5, DC = 0.5, f = 1 Hz run to its steady state
   (~49 cycles, a wake of ~200 chords, most of it frozen): Ubar and CoT;
@@ -17,10 +17,10 @@ import numpy as np
 import pytest
 
 import panelsim
-from panelsim.geometry import teardrop
-from panelsim.kinematics import PitchKinematics
+from panelsim.body.geometry import teardrop
+from panelsim.motion.kinematics import PitchKinematics
 from panelsim.params import Numerics
-from panelsim.simulation import Simulation
+from panelsim.flow.simulation import Simulation
 
 pytestmark = pytest.mark.physics
 

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 import panelsim
-from panelsim.flowfield import snapshot_velocity, snapshot_vorticity
-from panelsim.geometry import to_inertial
+from panelsim.post.flowfield import snapshot_velocity, snapshot_vorticity
+from panelsim.body.geometry import to_inertial
 
 pytestmark = pytest.mark.physics
 
@@ -64,7 +64,7 @@ def _heaving_naca_snapshot(N):
 
 def _chord_line(ds, xc, h):
     """Points on the chord line x/c = xc of snapshot 0, pitched about the quarter chord and
-    heaved by h (as panelsim.bem.BodyPose.place)."""
+    heaved by h (as panelsim.flow.bem.BodyPose.place)."""
     c = 0.07
     x_piv = float(ds.snapshot_x_le[0]) + 0.25 * c
     return to_inertial(xc * c - 0.25 * c, 0 * xc, x_piv, h, float(ds.snapshot_theta[0]))
@@ -98,7 +98,7 @@ def test_heaving_naca0012_field_vanishes_inside_the_body():
 def test_body_outline_follows_the_section_heave_and_pivot():
     """body_outline is the case's NACA 0012 at the snapshot's pose: its TE and LE are where the
     pitch about the quarter chord and the heave put them (to 1e-12 m: the same arithmetic)."""
-    from panelsim.flowfield import body_outline
+    from panelsim.post.flowfield import body_outline
     ds = _heaving_naca_snapshot(60)
     xb, zb = body_outline(ds, 0)
     h, th, c = float(ds.snapshot_h[0]), float(ds.snapshot_theta[0]), 0.07

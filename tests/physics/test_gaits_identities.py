@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 import panelsim
-from panelsim.gaits import HeavePitch
-from panelsim.geometry import teardrop
-from panelsim.kinematics import PitchKinematics
+from panelsim.motion.gaits import HeavePitch
+from panelsim.body.geometry import teardrop
+from panelsim.motion.kinematics import PitchKinematics
 from panelsim.params import Numerics
-from panelsim.simulation import Simulation
+from panelsim.flow.simulation import Simulation
 from panelsim.theory import linear_a_star
 
 pytestmark = pytest.mark.physics

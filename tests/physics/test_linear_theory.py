@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 import panelsim
-from panelsim.geometry import teardrop
+from panelsim.body.geometry import teardrop
 from panelsim.params import Numerics
-from panelsim.simulation import Simulation
+from panelsim.flow.simulation import Simulation
 from panelsim.theory import garrick_pitch_le_power, garrick_pitch_le_thrust, wagner_function
 
 pytestmark = pytest.mark.physics

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 import panelsim
-from panelsim.bem import BodyPose
-from panelsim.geometry import teardrop
-from panelsim.kinematics import PitchKinematics
-from panelsim.simulation import Simulation
+from panelsim.flow.bem import BodyPose
+from panelsim.body.geometry import teardrop
+from panelsim.motion.kinematics import PitchKinematics
+from panelsim.flow.simulation import Simulation
 
 pytestmark = pytest.mark.physics
 

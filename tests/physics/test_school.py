@@ -94,7 +94,7 @@ def test_kelvin_whole_school(mirrored_pair):
 def test_four_bodies_mirror_symmetry_and_kelvin(monkeypatch):
     """Two staggered foils and their mirror images about z = -0.5 c (anti-phase), fast wake:
     four bodies, so the rollup goes through one mutual traversal of all wakes
-    (panelsim.school_wakes), whose cells are each wake's chain blocks, mirrored with the wakes.
+    (panelsim.school.wakes), whose cells are each wake's chain blocks, mirrored with the wakes.
     Each body and its image have equal thrust and opposite lift at every step to 1e-7 of the
     amplitude. Measured up to 2.9e-9 (thrust) and 7.4e-9 (lift): the traversal is symmetric to
     round-off for exact images (unit test), but z -> -c - z is not exact in floating point,
@@ -103,7 +103,7 @@ def test_four_bodies_mirror_symmetry_and_kelvin(monkeypatch):
     1.1e-5 for the mirrored pair with the fast wake (the pair's 1e-10 check uses the direct
     wake). The whole school's bound plus wake
     circulation is zero at every step (1e-14 of the bound circulation)."""
-    import panelsim.school_rollup as sr
+    import panelsim.school.rollup as sr
 
     calls = []
     traversal = sr.school_wake_velocity
@@ -206,10 +206,10 @@ def test_cross_influence_expansion_matches_exact_kernels(x0, z0):
     diagonal) against the exact panel kernels: 1e-12 of the largest entry (aimed at 1e-13);
     the source potential against the size of its terms, sum_j |S_ij sigma_j| (the sum itself
     nearly cancels for these strengths)."""
-    from panelsim.bem import BodyPose, BodySystem
-    from panelsim.case_gait import case_section
+    from panelsim.flow.bem import BodyPose, BodySystem
+    from panelsim.motion.case_gait import case_section
     from panelsim.kernels import influence_matrices
-    from panelsim.coupled_solve import cross_influence
+    from panelsim.school.coupled_solve import cross_influence
 
     case = PrescribedCase(N=150)
     body = BodySystem.assemble(case_section(case))
@@ -245,10 +245,10 @@ def test_frozen_far_wake_nodes_are_pushed_out_of_another_body():
     0.5 c behind: frozen nodes stand still while the follower swims through them. No node of the
     leader's wake, frozen or not, may be inside the follower after the push-out of any step
     (a vortex inside a body breaks its Dirichlet condition), and frozen nodes were moved."""
-    from panelsim.case_gait import case_gait, case_section
-    from panelsim.geometry import points_inside
-    from panelsim.multibody import BodyState, SchoolSimulation
-    from panelsim.simulation import Simulation
+    from panelsim.motion.case_gait import case_gait, case_section
+    from panelsim.body.geometry import points_inside
+    from panelsim.school.multibody import BodyState, SchoolSimulation
+    from panelsim.flow.simulation import Simulation
 
     case = PrescribedCase(A_star=0.5, k=1.0, N=40, N_step=40, n_cycles=3, wake_method="fast",
                           freeze_distance=0.3)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import panelsim
-from panelsim.forces import drag_law
+from panelsim.flow.forces import drag_law
 
 pytestmark = pytest.mark.physics
 
@@ -104,8 +104,8 @@ def test_snapshots_hold_the_state_at_their_times():
     pitch, speed and position equal the time series there, the pitch rate the kinematics', the
     wake has one node per step already taken (one is shed per step), and the TE-panel tip lies
     te_panel_factor U dt behind the trailing edge (body node 0). All exact or to round-off."""
-    from panelsim.flowfield import body_outline
-    from panelsim.kinematics import PitchKinematics
+    from panelsim.post.flowfield import body_outline
+    from panelsim.motion.kinematics import PitchKinematics
 
     case = panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=1.0, f=1.0, max_cycles=1, **LOW)
     ds = panelsim.simulate(case, snapshot_cycle_fractions=[0.3, 0.8])

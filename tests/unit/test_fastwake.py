@@ -1,4 +1,4 @@
-"""Fast wake evaluation (panelsim.fastwake) against the direct sums of panelsim.kernels
+"""Fast wake evaluation (panelsim.flow.fastwake) against the direct sums of panelsim.kernels
 (docs/method.md §2.10).
 
 Accuracy: relative rms error of wake velocities <= 1e-3 and of body potentials <= 1e-4, on random
@@ -8,7 +8,7 @@ caching gives bit-identical results to a full rebuild; results do not depend on 
 import numpy as np
 import pytest
 
-from panelsim.fastwake import FastWake
+from panelsim.flow.fastwake import FastWake
 from panelsim.kernels import blob_velocity, chain_node_circulation, chain_potential
 from synthetic_wake import synthetic_wake
 
@@ -250,7 +250,7 @@ def test_bad_parameters():
 
 def test_body_far_field_matches_kernel():
     """body_induced_velocity_fast == kernels.body_induced_velocity (multipole beyond 1.5 c)."""
-    from panelsim.fastwake import body_induced_velocity_fast
+    from panelsim.flow.fastwake import body_induced_velocity_fast
     from panelsim.kernels import body_induced_velocity
 
     N = 150

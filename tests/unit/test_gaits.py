@@ -1,4 +1,4 @@
-"""Composable gaits (panelsim.gaits): values, derivatives, burst-and-coast, user-defined gaits,
+"""Composable gaits (panelsim.motion.gaits): values, derivatives, burst-and-coast, user-defined gaits,
 validation, and A* from the actual motion.  Tolerances are defended next to each check."""
 import math
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from panelsim.errors import ParameterError
-from panelsim.gaits import (
+from panelsim.motion.gaits import (
     CallableGait,
     Gait,
     Heave,
@@ -21,7 +21,7 @@ from panelsim.gaits import (
     theta0_for_a_star,
     trailing_edge_z,
 )
-from panelsim.kinematics import PitchKinematics
+from panelsim.motion.kinematics import PitchKinematics
 
 FIELDS = ("h", "h_dot", "h_ddot", "theta", "theta_dot", "theta_ddot")
 

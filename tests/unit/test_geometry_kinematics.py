@@ -3,8 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from panelsim.geometry import teardrop, teardrop_half_thickness, points_inside, to_inertial
-from panelsim.kinematics import PitchKinematics
+from panelsim.body.geometry import teardrop, teardrop_half_thickness, points_inside, to_inertial
+from panelsim.motion.kinematics import PitchKinematics
 from panelsim.errors import ParameterError
 
 
@@ -79,7 +79,7 @@ def test_dc_one_equals_continuous_signal():
 # ------------------------------------------------------------------------------------------
 def _seed_place(sec, te_dir, x_le, z_le, theta, theta_dot, u_frame, w_frame=0.0):
     """The seed's pose (pitch about the LE), written out as it was before pivots existed."""
-    from panelsim.geometry import rotate
+    from panelsim.body.geometry import rotate
 
     x, z = to_inertial(sec.x, sec.z, x_le, z_le, theta)
     cx, cz = to_inertial(sec.cx, sec.cz, x_le, z_le, theta)
@@ -95,13 +95,13 @@ def _seed_place(sec, te_dir, x_le, z_le, theta, theta_dot, u_frame, w_frame=0.0)
 
 
 def _body(N=40, c=0.07):
-    from panelsim.bem import BodySystem
+    from panelsim.flow.bem import BodySystem
 
     return BodySystem.assemble(teardrop(N, c, 0.1))
 
 
 def test_pose_default_pivot_is_bit_identical_to_the_seed():
-    from panelsim.bem import BodyPose
+    from panelsim.flow.bem import BodyPose
 
     body = _body()
     rng = np.random.default_rng(7)
@@ -117,8 +117,8 @@ def test_pose_default_pivot_is_bit_identical_to_the_seed():
 
 
 def test_pose_pivot_and_heave_kinematics():
-    from panelsim.bem import BodyPose
-    from panelsim.gaits import HeavePitch
+    from panelsim.flow.bem import BodyPose
+    from panelsim.motion.gaits import HeavePitch
 
     body = _body()
     c = body.section.chord
@@ -154,8 +154,8 @@ def test_pose_pivot_and_heave_kinematics():
 def test_pitching_moment_splits_the_power():
     # P = -sum F_j . v_j (forces.pressure_loads with the pose's frame-relative velocities) equals
     # P_h + P_theta = -F_z h_dot - M theta_dot for any pressure: the same sum regrouped, 1e-12
-    from panelsim.bem import BodyPose, pitching_moment
-    from panelsim.forces import pressure_loads
+    from panelsim.flow.bem import BodyPose, pitching_moment
+    from panelsim.flow.forces import pressure_loads
 
     body = _body(60)
     sec = body.section

@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from panelsim import kernels as K
-
+from panelsim.flow import kernels as K
 rng = np.random.default_rng(20261212)
 
 

@@ -1,4 +1,4 @@
-"""panelsim.plotting on small synthetic datasets: every figure function returns a Figure with
+"""panelsim.post.plotting on small synthetic datasets: every figure function returns a Figure with
 labelled axes, writes PNG and PDF, never touches pyplot; nearest-value selection says what it did.
 The wake animation runs on a tiny real snapshot run (`panelsim run --snapshots 8`)."""
 import json
@@ -11,8 +11,10 @@ import xarray as xr
 
 matplotlib.use("Agg")
 
-from panelsim import plotting, scaling  # noqa: E402
-from panelsim.normalise import normalised_dataset  # noqa: E402
+from panelsim.post import plotting  # noqa: E402
+
+from panelsim.study import scaling
+from panelsim.study.normalise import normalised_dataset  # noqa: E402
 
 LAW = {"c1": 2.0, "c2": 2.5, "c3": 4.0, "c4": 15.0, "c5": 20.0}
 CHORD, RHO, MSTAR = 0.07, 1000.0, 3.86
@@ -216,8 +218,7 @@ def test_snapshot_fractions_and_vorticity(tmp_path):
 
 
 def test_mean_velocity_field_and_average_jet(tmp_path, monkeypatch):
-    from panelsim import flowfield
-
+    from panelsim.post import flowfield
     def fake_velocity(ds, i, gx, gz):        # a steady jet, the same at every snapshot
         x_rel = (gx - float(ds.snapshot_x_le[i])) / CHORD
         return 0.02 * np.exp(-(gz / CHORD) ** 2) * (x_rel > 1), np.zeros_like(gz)

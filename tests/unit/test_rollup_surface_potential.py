@@ -4,7 +4,7 @@ exact potential of a point vortex outside the contour."""
 import numpy as np
 import pytest
 
-from panelsim.multibody import onset_surface_potential
+from panelsim.school.multibody import onset_surface_potential
 
 
 def _vortex_on_ellipse(n, gamma=0.3, vortex=(0.9, 0.35)):

@@ -1,13 +1,11 @@
-"""panelsim.scaling and panelsim.normalise against synthetic data with known answers."""
+"""panelsim.study.scaling and panelsim.study.normalise against synthetic data with known answers."""
 import math
 
 import numpy as np
 import pytest
 import xarray as xr
 
-from panelsim import normalise, scaling
-
-
+from panelsim.study import normalise, scaling
 def test_wake_function_limits_and_garrick():
     k = np.logspace(-2, 3, 200)
     w = scaling.wake_function(k)

@@ -9,12 +9,12 @@ import pytest
 from synthetic_wake import school_clouds as _clouds
 
 from panelsim import PrescribedCase
-from panelsim.bem import BodyPose, BodySystem
-from panelsim.case_gait import case_section
-from panelsim.coupled_solve import (FAR_FIELD_RATIO, BodyExpansion, CoupledSystem, _terms,
+from panelsim.flow.bem import BodyPose, BodySystem
+from panelsim.motion.case_gait import case_section
+from panelsim.school.coupled_solve import (FAR_FIELD_RATIO, BodyExpansion, CoupledSystem, _terms,
                                     cross_influence)
 from panelsim.kernels import doublet_panel_potentials
-from panelsim.school_kernels import (ONSET_TERMS, ONSET_TOLERANCE, onset_apply, onset_plan,
+from panelsim.school.kernels import (ONSET_TERMS, ONSET_TOLERANCE, onset_apply, onset_plan,
                                      onset_sums, shed_panel_rates)
 
 DELTA = 0.06   # the seed's core, chord 1
@@ -161,9 +161,9 @@ def test_body_loads_is_the_per_body_numpy_code(n_history):
     """multibody.body_loads against forces/bem's numpy functions with the onset flow, as
     SchoolSimulation._loads called them: the pressure bit for bit (the same formulas in the
     same order), the loads to 1e-13 of their scale (sums of 150 terms in another order)."""
-    from panelsim.bem import pitching_moment, surface_velocity
-    from panelsim.forces import bdf2_time_derivative, body_pressure, pressure_loads
-    from panelsim.multibody import body_loads
+    from panelsim.flow.bem import pitching_moment, surface_velocity
+    from panelsim.flow.forces import bdf2_time_derivative, body_pressure, pressure_loads
+    from panelsim.school.multibody import body_loads
     pose = BodyPose.place(BODY, 0.1, 0.02, 0.2, 0.5, -0.3, 0.0, 0.25, 0.05)
     k = np.arange(N)
     mu, mu1, mu2 = np.sin(k / 9.0), np.sin(k / 9.0 + 0.1), np.sin(k / 9.0 + 0.2)

@@ -1,4 +1,4 @@
-"""The rollup of a school of three or more bodies (panelsim.school_rollup with ``combine``,
+"""The rollup of a school of three or more bodies (panelsim.school.rollup with ``combine``,
 docs/method.md §7) against the per-pair evaluations and direct sums.
 
 school_wakes.school_wake_velocity traverses every pair of wakes once for both directions:
@@ -12,11 +12,11 @@ into the wake cells that accept them: the fast wake's rule); with theta = 0 to r
 """
 import numpy as np
 
-from panelsim.fastwake import FastWake
-from panelsim.fastwake.body_far_field import BodyFarField, _split_far
+from panelsim.flow.fastwake import FastWake
+from panelsim.flow.fastwake.body_far_field import BodyFarField, _split_far
 from panelsim.kernels import blob_velocity, chain_node_circulation
-from panelsim.school_rollup import _SourceTrees, cross_body_velocity, rollup_targets
-from panelsim.school_wakes import _p2p_mutual, school_wake_velocity
+from panelsim.school.rollup import _SourceTrees, cross_body_velocity, rollup_targets
+from panelsim.school.wakes import _p2p_mutual, school_wake_velocity
 from synthetic_wake import synthetic_wake
 
 CHORD = 0.07
@@ -53,7 +53,7 @@ def _direct(wakes, deltas, px, pz):
 
 def _no_bodies(n):
     """school_wake_velocity's body arguments for no bodies (n wake nodes)."""
-    from panelsim.school_cross import FAR_ORDER
+    from panelsim.school.cross import FAR_ORDER
     return (np.zeros(0, dtype=np.complex128), np.zeros(0),
             np.zeros((0, FAR_ORDER), dtype=np.complex128), np.zeros(0), np.zeros((1, 1)),
             np.zeros((0, n), dtype=np.bool_))
@@ -149,7 +149,7 @@ def test_mutual_leaf_sum_is_two_one_way_sums():
     """The mutual exact leaf pair (both directions, one denominator per pair, one division for
     two rows) against fastwake's _p2p_velocity each way, odd and even row counts: 1e-14 of the
     largest velocity (the shared division adds ~1 ulp per pair)."""
-    from panelsim.fastwake.wake_evaluator import _p2p_velocity
+    from panelsim.flow.fastwake.wake_evaluator import _p2p_velocity
 
     wx, wz, mu, _ = synthetic_wake(96, chord=CHORD, seed=3)
     gamma = chain_node_circulation(mu, 95, np.empty(96))
@@ -223,8 +223,8 @@ def test_paired_leaf_sum_is_the_exact_leaf_sum():
     (school_wakes._p2p_velocity_paired) against fastwake's _p2p_velocity, odd and even target
     counts: 1e-14 of the largest velocity (the shared division adds ~1 ulp per pair; 32
     sources per leaf, so the sums move by ~1e-15 of their terms' scale)."""
-    from panelsim.fastwake.wake_evaluator import _p2p_velocity
-    from panelsim.school_wakes import _p2p_velocity_paired
+    from panelsim.flow.fastwake.wake_evaluator import _p2p_velocity
+    from panelsim.school.wakes import _p2p_velocity_paired
 
     wx, wz, mu, _ = synthetic_wake(64, chord=CHORD, seed=3)
     gamma = chain_node_circulation(mu, 63, np.empty(64))
@@ -243,9 +243,9 @@ def test_paired_leaf_sum_is_the_exact_leaf_sum():
 def _school(M, steps=90):
     """M towed foils side by side 2 c apart after ``steps`` steps (N = 40, fast wake: trees)."""
     from panelsim import PrescribedCase
-    from panelsim.case_gait import case_gait, case_section
-    from panelsim.multibody import BodyState, SchoolSimulation
-    from panelsim.simulation import Simulation
+    from panelsim.motion.case_gait import case_gait, case_section
+    from panelsim.school.multibody import BodyState, SchoolSimulation
+    from panelsim.flow.simulation import Simulation
 
     case = PrescribedCase(A_star=0.5, k=1.0, N=40, N_step=40, wake_method="fast")
     gait = case_gait(case)
@@ -276,7 +276,7 @@ def test_one_call_per_step_is_the_per_pair_path(monkeypatch):
       in another order: the covered nodes are exactly those left out of the series);
     * the per-set loop it falls back to: the per-pair numbers to 1e-13 (the same evaluations
       added in another order)."""
-    import panelsim.school_rollup as sr
+    import panelsim.school.rollup as sr
 
     sims, targets, first = _school(3)
     evs = [s.wake_model.evaluator for s in sims]
@@ -316,8 +316,8 @@ def test_body_multipoles_are_body_far_fields():
     """Every body's centre, radius and moments in one call (school_cross.body_multipoles) as
     BodyFarField builds them one by one: 1e-15 of each array's largest value (the same
     operations; a fresh compile may round the inlined fastmath kernel by 1 ulp)."""
-    from panelsim.fastwake.body_far_field import KC
-    from panelsim.school_cross import FAR_ORDER, body_multipoles
+    from panelsim.flow.fastwake.body_far_field import KC
+    from panelsim.school.cross import FAR_ORDER, body_multipoles
 
     bodies = _bodies()
     off = lambda sizes: np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)  # noqa: E731

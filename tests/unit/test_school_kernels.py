@@ -1,8 +1,8 @@
 """The school's compiled pair terms (docs/method.md §7) against direct sums.
 
-panelsim.school_kernels: the onset-flow Cauchy sums with local expansions, the body panels'
-far-field expansion as the coupled system uses it (panelsim.coupled_solve), and the rollup with
-shared per-body work (panelsim.school_rollup), which must equal velocity.induced_velocity bit for
+panelsim.school.kernels: the onset-flow Cauchy sums with local expansions, the body panels'
+far-field expansion as the coupled system uses it (panelsim.school.coupled_solve), and the rollup with
+shared per-body work (panelsim.school.rollup), which must equal velocity.induced_velocity bit for
 bit.
 """
 import math
@@ -12,11 +12,11 @@ import pytest
 from synthetic_wake import school_clouds as _clouds
 
 from panelsim import PrescribedCase
-from panelsim.bem import BodyPose, BodySystem
-from panelsim.case_gait import case_section
-from panelsim.coupled_solve import BodyExpansion, CoupledSystem
+from panelsim.flow.bem import BodyPose, BodySystem
+from panelsim.motion.case_gait import case_section
+from panelsim.school.coupled_solve import BodyExpansion, CoupledSystem
 from panelsim.kernels import doublet_panel_potentials, influence_matrices
-from panelsim.school_kernels import onset_sums, onset_sums_direct
+from panelsim.school.kernels import onset_sums, onset_sums_direct
 
 DELTA = 0.06   # the seed's core, chord 1
 
@@ -130,11 +130,11 @@ def test_school_rollup_is_induced_velocity_bit_for_bit():
     """The shared multipoles and target trees change nothing: every wake's rollup velocity
     equals the sum over bodies of velocity.induced_velocity exactly (fast wake with a tree,
     two bodies in tandem 0.5 c so the leader's wake reaches the follower)."""
-    from panelsim.case_gait import case_gait
-    from panelsim.multibody import BodyState, SchoolSimulation
-    from panelsim.school_rollup import school_rollup
-    from panelsim.simulation import Simulation
-    from panelsim.velocity import induced_velocity
+    from panelsim.motion.case_gait import case_gait
+    from panelsim.school.multibody import BodyState, SchoolSimulation
+    from panelsim.school.rollup import school_rollup
+    from panelsim.flow.simulation import Simulation
+    from panelsim.flow.velocity import induced_velocity
 
     case = PrescribedCase(A_star=0.5, k=1.0, N=40, N_step=40, wake_method="fast")
     gait = case_gait(case)

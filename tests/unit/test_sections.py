@@ -1,4 +1,4 @@
-"""NACA 4-digit sections (panelsim.sections) and the section-name parser; steady verification of
+"""NACA 4-digit sections (panelsim.body.sections) and the section-name parser; steady verification of
 the panel method on NACA 0012 (lift against an independent high-resolution reference) and NACA 2412
 (zero-lift angle against thin-airfoil theory).  Tolerances are defended next to each check."""
 import math
@@ -8,10 +8,10 @@ import pytest
 from scipy import integrate
 
 from panelsim.errors import ParameterError
-from panelsim.geometry import make_section as geometry_make_section
-from panelsim.geometry import points_inside, teardrop, vandevooren
-from panelsim.prescribed import steady_solve
-from panelsim.sections import (
+from panelsim.body.geometry import make_section as geometry_make_section
+from panelsim.body.geometry import points_inside, teardrop, vandevooren
+from panelsim.runs.prescribed import steady_solve
+from panelsim.body.sections import (
     NACA_THICKNESS_COEFFS,
     check_section_name,
     make_section,

@@ -1,4 +1,4 @@
-"""panelsim.cases, panelsim.config, panelsim.gather: case ids, config checking, case table, gather."""
+"""panelsim.study.case_table, panelsim.study.config, panelsim.study.gather: case ids, config checking, case table, gather."""
 import copy
 import dataclasses
 import json
@@ -10,10 +10,10 @@ import pytest
 import yaml
 
 from panelsim import SwimmerCase
-from panelsim.cases import (CaseFileError, ConfigError, case_hash, case_id, case_table,
+from panelsim.study.case_table import (CaseFileError, ConfigError, case_hash, case_id, case_table,
                             check_case_file, parse_case_id, swimmer_case)
-from panelsim.config import effective_config, load_schema
-from panelsim.gather import check_case_files, gather, status_summary
+from panelsim.study.config import effective_config, load_schema
+from panelsim.study.gather import check_case_files, gather, status_summary
 from panelsim.params import RANGES, Numerics
 
 REPO = Path(__file__).resolve().parents[2]
@@ -295,7 +295,7 @@ STUDY = REPO / "studies" / "heave_pitch.yaml"
 def test_gait_case_ids_are_readable_unique_and_round_trip():
     import re
 
-    from panelsim.cases import CASE_ID_PATTERN
+    from panelsim.study.case_table import CASE_ID_PATTERN
     cid = case_id(0.08, 1.0, 0.5, 0.5, heave=0.1, phase_deg=60)
     assert cid == "Li0.080_f1.00_DC0.50_A0.50_h0.100_ph60.0"
     full = case_id(0.08, 1.0, 0.5, 0.5, N=76, N_step=150, heave=0.2, phase_deg=-120,
@@ -350,7 +350,7 @@ def test_bad_gait_values_name_key_and_allowed(block, key, allowed):
 def test_example_study_config():
     """studies/heave_pitch.yaml validates and expands to its 12 cases (3 phases x 2 h0 x 2 DC)
     with unique ids, each reaching A* = 0.5 with theta0 solved for (docs/method.md §6)."""
-    from panelsim.case_gait import case_a_star
+    from panelsim.motion.case_gait import case_a_star
     with open(STUDY) as fh:
         eff = effective_config(yaml.safe_load(fh))
     assert eff["study"] == "generic" and eff["results_dir"] == "results/heave_pitch"

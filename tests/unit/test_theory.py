@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy import integrate, optimize, special
 
-from panelsim import theory as th
+from panelsim.theory import linear as th
 from panelsim.errors import ParameterError
 from panelsim.theory import (
     garrick_coefficients,
@@ -486,7 +486,7 @@ def test_quarter_chord_pitch_power_is_pure_added_mass():
 def test_linear_a_star_matches_the_actual_motion_at_small_amplitude():
     # linear_a_star uses z_TE = h - (c - x_p) theta; gaits.a_star_of_gait uses sin(theta).
     # Their ratio -> 1 as theta0 -> 0 with error O(theta0^2) (theta0 = 1e-3: ~1e-7; tol 1e-6)
-    from panelsim.gaits import HeavePitch, a_star_of_gait
+    from panelsim.motion.gaits import HeavePitch, a_star_of_gait
 
     for h0, th0, ph, piv in ((0.1, 0.0, 0.0, 0.0), (0.0, 1e-3, 0.0, 0.25),
                              (1e-3, 2e-3, np.pi / 2, 0.0), (2e-3, 1e-3, 2.0, 0.5)):

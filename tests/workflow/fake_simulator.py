@@ -18,9 +18,9 @@ import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from panelsim import scaling  # noqa: E402
+from panelsim.study import scaling  # noqa: E402
 from panelsim.errors import SolverDivergenceError  # noqa: E402
-from panelsim.cases import case_id  # noqa: E402
+from panelsim.study.case_table import case_id  # noqa: E402
 from panelsim.io import annotate  # noqa: E402
 
 FAKE = {"c1": 2.0, "c2": 2.5, "c3": 4.0, "c4": 15.0, "c5": 20.0}

@@ -106,7 +106,7 @@ def test_quick_figures_section_defaults_to_the_seed_selections():
     study's selections, so that both make the same figures at different resolutions."""
     import yaml
 
-    from panelsim.config import effective_config
+    from panelsim.study.config import effective_config
     from workflow_helpers import REPO
     cfg = yaml.safe_load((REPO / "config.yaml").read_text())
     full = effective_config(dict(cfg))["figures"]

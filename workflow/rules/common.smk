@@ -6,8 +6,8 @@ import socket
 import sys
 
 try:
-    from panelsim import cases as _cases
-    from panelsim import config as _config
+    from panelsim.study import case_table as _cases
+    from panelsim.study import config as _config
 except ImportError as _e:
     raise WorkflowError(f"panelsim is not importable ({_e}); install it first: "
                         "python -m pip install -e '.[test]'") from None
@@ -163,7 +163,7 @@ def report_status():
     try:
         import xarray as xr
 
-        from panelsim.gather import status_summary
+        from panelsim.study.gather import status_summary
         with xr.open_dataset(SWEEP) as ds:
             print("panelsim sweep: " + status_summary(ds), file=sys.stderr)
     except Exception as e:  # a summary must never fail a finished run

@@ -1,7 +1,7 @@
 """Shared set-up of the figure scripts (imported after `sys.path.insert(0, snakemake.scriptdir)`).
 
-The scripts are thin: open the netCDF inputs, sample flow fields with ``panelsim.flowfield``, draw
-with a public ``panelsim.plotting`` function, save PNG and PDF. Nothing here simulates.
+The scripts are thin: open the netCDF inputs, sample flow fields with ``panelsim.post.flowfield``, draw
+with a public ``panelsim.post.plotting`` function, save PNG and PDF. Nothing here simulates.
 """
 import _wf
 
@@ -23,14 +23,14 @@ def open_ds(path):
 
 
 def save(fig, paths, dpi, log):
-    from panelsim.plotting import save_figure
+    from panelsim.post.plotting import save_figure
     for p in save_figure(fig, list(paths), dpi=dpi):
         log.info("wrote %s", p)
 
 
 def run_notes(runs):
     """Notes for figures of per-case time series: resolution and convergence status."""
-    from panelsim.plotting import case_config, resolution_note
+    from panelsim.post.plotting import case_config, resolution_note
     notes = []
     for ds in runs:
         c = case_config(ds)

@@ -65,9 +65,9 @@ def simulator():
 
 
 def check_case_files_or_exit(log, sm, paths):
-    """Check case files against their ids and the config (panelsim.gather.check_case_files);
+    """Check case files against their ids and the config (panelsim.study.gather.check_case_files);
     log one line per bad file (moved to the rejected folder) and exit 1 if any is bad."""
-    from panelsim.gather import check_case_files
+    from panelsim.study.gather import check_case_files
 
     errors = check_case_files(paths, list(sm.params.case_ids), dict(sm.params.cases),
                               dict(sm.params.numerics), rejected_dir=sm.params.rejected)

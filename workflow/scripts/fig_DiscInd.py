@@ -5,8 +5,8 @@ sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
 import _figures  # noqa: E402
 
 log = _figures.setup(snakemake, "fig_DiscInd")  # noqa: F821
-from panelsim import plotting  # noqa: E402
-from panelsim.gather import gather  # noqa: E402
+from panelsim.post import plotting  # noqa: E402
+from panelsim.study.gather import gather  # noqa: E402
 
 paths = list(snakemake.input.runs)  # noqa: F821
 ds = gather(paths, case_ids=[p.rsplit("/", 1)[-1][:-3] for p in paths])

@@ -7,7 +7,7 @@ sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
 import _figures  # noqa: E402
 
 log = _figures.setup(snakemake, "fig_average_jet")  # noqa: F821
-from panelsim import flowfield, plotting  # noqa: E402
+from panelsim.post import flowfield, plotting  # noqa: E402
 
 sm = snakemake  # noqa: F821
 flow = dict(sm.params.flow)

@@ -15,9 +15,9 @@ log = _figures.setup(snakemake, "match_frequency")  # noqa: F821
 
 import numpy as np  # noqa: E402
 
-from panelsim.normalise import loglog_interp  # noqa: E402
-from panelsim.plotting import pick  # noqa: E402
-from panelsim.scaling import reference_mask  # noqa: E402
+from panelsim.study.normalise import loglog_interp  # noqa: E402
+from panelsim.post.plotting import pick  # noqa: E402
+from panelsim.study.scaling import reference_mask  # noqa: E402
 
 p = snakemake.params  # noqa: F821
 sw = _figures.open_ds(snakemake.input.sweep)  # noqa: F821

@@ -11,7 +11,7 @@ log = _wf.setup(snakemake, "figure_run")  # noqa: F821  -- before numba is impor
 import numpy as np  # noqa: E402
 
 import panelsim  # noqa: E402
-from panelsim.cases import swimmer_case  # noqa: E402
+from panelsim.study.case_table import swimmer_case  # noqa: E402
 from panelsim.io import write_dataset  # noqa: E402
 
 out = snakemake.output[0]  # noqa: F821

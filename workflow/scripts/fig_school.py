@@ -1,4 +1,4 @@
-"""Snakemake script: the school example study's figures (panelsim.plotting.school;
+"""Snakemake script: the school example study's figures (panelsim.post.plotting.school;
 docs/method.md §7) -- settled gap (or contact) and CoT ratios against the follower's lag, the
 follower's thrust against a fixed gap, and its per-step C_T under impingement."""
 import json
@@ -11,8 +11,8 @@ sm = snakemake  # noqa: F821
 log = _figures.setup(sm, "fig_school")
 import pandas as pd  # noqa: E402
 
-from panelsim.plotting import resolution_note  # noqa: E402
-from panelsim.plotting.school import (follower_thrust_map_figure,  # noqa: E402
+from panelsim.post.plotting import resolution_note  # noqa: E402
+from panelsim.post.plotting.school import (follower_thrust_map_figure,  # noqa: E402
                                       follower_thrust_series_figure, school_cot_ratio_figure,
                                       school_gap_figure)
 

@@ -6,7 +6,7 @@ sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
 import _figures  # noqa: E402
 
 log = _figures.setup(snakemake, "fig_sweep")  # noqa: F821
-from panelsim import plotting  # noqa: E402
+from panelsim.post import plotting  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sw = _figures.open_ds(sm.input.sweep)

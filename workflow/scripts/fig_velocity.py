@@ -5,7 +5,7 @@ sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
 import _figures  # noqa: E402
 
 log = _figures.setup(snakemake, "fig_velocity")  # noqa: F821
-from panelsim import plotting  # noqa: E402
+from panelsim.post import plotting  # noqa: E402
 
 runs = [_figures.open_ds(p) for p in snakemake.input.runs]  # noqa: F821
 notes = _figures.run_notes(runs)

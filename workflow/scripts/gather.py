@@ -9,7 +9,7 @@ sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
 import _wf  # noqa: E402
 
 log = _wf.setup(snakemake, "gather")  # noqa: F821
-from panelsim.gather import gather, status_summary  # noqa: E402
+from panelsim.study.gather import gather, status_summary  # noqa: E402
 from panelsim.io import write_dataset  # noqa: E402
 
 sm = snakemake  # noqa: F821

@@ -7,10 +7,10 @@ import _wf  # noqa: E402
 log = _wf.setup(snakemake, "normalise")  # noqa: F821
 import xarray as xr  # noqa: E402
 
-from panelsim.gather import annotate_units  # noqa: E402
+from panelsim.study.gather import annotate_units  # noqa: E402
 from panelsim.io import write_dataset  # noqa: E402
 
-from panelsim import normalise  # noqa: E402
+from panelsim.study import normalise  # noqa: E402
 
 ref = snakemake.params.reference  # noqa: F821
 with xr.open_dataset(snakemake.input[0]) as sweep:  # noqa: F821

@@ -17,7 +17,7 @@ log = _wf.setup(snakemake, "report_tables")  # noqa: F821
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from panelsim.gather import run_statistics  # noqa: E402
+from panelsim.study.gather import run_statistics  # noqa: E402
 
 sm = snakemake  # noqa: F821
 

@@ -14,7 +14,7 @@ import _wf  # noqa: E402
 sm = snakemake  # noqa: F821
 log = _wf.setup(sm, "school_case")
 import panelsim  # noqa: E402
-from panelsim.multibody import OverlapError  # noqa: E402
+from panelsim.school.multibody import OverlapError  # noqa: E402
 
 
 def summary(ds):

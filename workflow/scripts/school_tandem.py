@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 import panelsim  # noqa: E402
-from panelsim.school_output import annotate_school  # noqa: E402
+from panelsim.school.output import annotate_school  # noqa: E402
 
 t = dict(sm.params.study["tandem"])
 N = int(sm.params.N)

@@ -7,7 +7,7 @@ import _wf  # noqa: E402
 
 log = _wf.setup(snakemake, "simulate")  # noqa: F821  -- before numba is imported
 
-from panelsim.cases import case_hash, swimmer_case  # noqa: E402
+from panelsim.study.case_table import case_hash, swimmer_case  # noqa: E402
 from panelsim.errors import ParameterError, SolverDivergenceError  # noqa: E402
 from panelsim.io import annotate, failed_case_dataset, write_dataset  # noqa: E402
 

@@ -31,7 +31,7 @@ if source == "panelsim.simulate" and hasattr(panelsim, "warmup"):
     panelsim.warmup()
     log.info("panelsim.warmup() done")
 else:
-    from panelsim.cases import swimmer_case
+    from panelsim.study.case_table import swimmer_case
     numerics = {"N": 8, "N_step": 8, "max_cycles": 1, "u0": 0.1, "tolerance": 0.5,
                 "wake_method": args.wake_method}
     simulate(swimmer_case({"Li": 0.4, "A_star": 0.5, "DC": 0.5, "f": 1.0}, numerics))

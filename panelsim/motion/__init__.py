@@ -1,0 +1,1 @@
+"""panelsim.motion."""

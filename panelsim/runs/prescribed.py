@@ -1,0 +1,108 @@
+"""Prescribed motion: the foil towed at constant speed while pitching, and the steady solve used
+for verification against exact potential flow (docs/method.md §4)."""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ..flow.bem import BodyPose, BodySystem, solve_doublets, surface_velocity
+from ..flow.forces import body_pressure, pressure_loads
+from ..motion.case_gait import case_a_star, case_gait, case_section
+from ..body.geometry import make_section
+from ..io import build_dataset
+from .metrics import coefficients, window_mean
+from ..body.sections import check_section_name
+from ..params import PrescribedCase, check_panel_count, check_range, require
+from ..flow.simulation import Simulation
+from .swimmer import gait_scalars
+
+STEADY_WAKE_LENGTH = 1.0e5  # chords: the starting vortex this far away changes C_l by ~1e-5
+
+
+def simulate_prescribed(case: PrescribedCase, progress=False):
+    """Run a towed foil with the case's gait and section (seed: pitching about the LE;
+    docs/method.md §6); return an xarray.Dataset (time series + last-cycle means).
+
+    Raises TypeError unless ``case`` is a :class:`~panelsim.params.PrescribedCase`.
+    """
+    require(case, PrescribedCase, "simulate_prescribed")
+    wall0 = time.perf_counter()
+    section = case_section(case)
+    kin = case_gait(case)
+    pivot = kin.pivot
+    A_actual = case_a_star(case, kin)
+    dt = kin.T_burst / case.N_step
+    n_steps = int(round(case.n_cycles * kin.T_cycle / dt)) + 1
+    sim = Simulation(section, case.numerics(), case.rho, dt)
+    U = case.U
+    rec = {k: np.empty(n_steps) for k in ("time", "theta", "x_le", "thrust", "lift", "power",
+                                          "circulation_bound", "circulation_wake", "h",
+                                          "moment", "power_heave", "power_pitch")}
+    for n in range(n_steps):
+        t = n * dt
+        x_le = -U * t
+        mo = kin.motion(t)
+        th = mo.theta
+        out = sim.solve_motion(x_le, mo, U, pivot)
+        rec["time"][n] = t
+        rec["h"][n] = mo.h
+        rec["moment"][n] = out.moment
+        rec["power_heave"][n] = -out.loads.fz * float(mo.h_dot)
+        rec["power_pitch"][n] = -out.moment * float(mo.theta_dot)
+        rec["theta"][n] = th
+        rec["x_le"][n] = x_le
+        rec["thrust"][n] = -out.loads.fx          # streamwise pressure force, swimming direction
+        rec["lift"][n] = out.loads.fz
+        rec["power"][n] = out.loads.power
+        rec["circulation_bound"][n] = out.mu_te
+        rec["circulation_wake"][n] = sim.wake.total_circulation() + sim.wake.tip_circulation(out.mu_te)
+        sim.advance_wake()
+        if progress and n % max(1, n_steps // 20) == 0:
+            print(f"step {n}/{n_steps}  t={t:.4f}s  thrust={rec['thrust'][n]:.4e} N/m", flush=True)
+    T_cycle = kin.T_cycle
+    t1 = rec["time"][-1]
+    t0 = t1 - T_cycle
+    tm = window_mean(rec["time"], rec["thrust"], t0, t1)
+    pm = window_mean(rec["time"], rec["power"], t0, t1)
+    A = A_actual * case.chord
+    scal = coefficients(case.rho, case.chord, case.f, A, U, tm, pm, tm * U, None)
+    scalars = {"C_T": scal["C_T"], "C_P": scal["C_P"], "eta": scal["eta"],
+               "thrust_mean": tm, "power_mean": pm,
+               "lift_mean": window_mean(rec["time"], rec["lift"], t0, t1),
+               **gait_scalars(rec, t0, t1, case.rho, case.chord, U, A_actual)}
+    return build_dataset("prescribed", case.as_dict(), {"time": rec}, scalars,
+                         wall_time=time.perf_counter() - wall0, f=case.f)
+
+
+def steady_solve(airfoil="vandevooren", alpha_deg=5.0, N=200, epsilon=0.05, tau_deg=18.0,
+                 thickness=0.1, chord=1.0, U=1.0, rho=1.0, collocation_inset=0.15):
+    """Steady flow past a section at incidence, with a single long straight wake panel.
+
+    The body moves at -U along x with nose-up pitch alpha, so the relative flow is +x. Returns
+    an xarray.Dataset with surface ``x``, ``z`` (body frame), ``Cp`` and scalar ``C_l``.
+    """
+    airfoil = check_section_name(airfoil, "airfoil")
+    N = check_panel_count(N)
+    for name, value in (("alpha_deg", alpha_deg), ("thickness", thickness), ("chord", chord),
+                        ("U", U), ("rho", rho), ("collocation_inset", collocation_inset)):
+        check_range(name, value)
+    section = make_section(airfoil, N, chord, thickness, collocation_inset, epsilon, tau_deg)
+    body = BodySystem.assemble(section)
+    alpha = math.radians(alpha_deg)
+    pose = BodyPose.place(body, 0.0, 0.0, alpha, 0.0, -U)
+    sigma = pose.source_strengths()
+    L = STEADY_WAKE_LENGTH * chord
+    mu, mu_te = solve_doublets(body, pose, sigma, np.zeros(N), pose.te_x + L, pose.te_z)
+    ubx, ubz = surface_velocity(body, pose, mu, sigma)
+    p = body_pressure(rho, 0.0, pose.vx, pose.vz, ubx, ubz)
+    loads = pressure_loads(p, section.length, pose.nx, pose.nz, pose.vpx, pose.vpz)
+    q = 0.5 * rho * U * U
+    inputs = dict(airfoil=airfoil, alpha_deg=alpha_deg, N=N, epsilon=epsilon, tau_deg=tau_deg,
+                  thickness=thickness, chord=chord, U=U, rho=rho,
+                  collocation_inset=collocation_inset)
+    series = {"panel": {"x": section.mx, "z": section.mz, "Cp": p / q}}
+    scalars = {"C_l": loads.fz / (q * chord), "C_d": loads.fx / (q * chord),
+               "C_l_kutta_joukowski": -rho * U * mu_te / (q * chord)}  # L = -rho U Gamma_ccw
+    return build_dataset("steady", inputs, series, scalars)

@@ -1,0 +1,275 @@
+"""Checking the workflow configuration: JSON Schema, presets, ranges and cross-field rules.
+
+:func:`effective_config` runs every check before any job: the JSON Schema shipped with the
+package (``panelsim/data/config.schema.yaml``: structure, unknown keys, empty lists, types,
+ranges, defaults), then the preset is applied, then every case is built as a
+:class:`panelsim.params.SwimmerCase`, whose checks use :data:`panelsim.params.RANGES` -- the one
+table of allowed ranges -- and finally the cross-field rules a sweep needs (a case must be able to
+converge: ``min_cycles`` and ``steady_cycles`` at most ``max_cycles``). Each stage raises
+:class:`ConfigError` with a one-line message naming the key and the allowed values.
+
+``--config numerics='{N: 40}'`` on Snakemake's command line arrives as ``{'N': '40'}`` (strings);
+:func:`coerce_overrides` reads such strings as YAML scalars first.
+"""
+from __future__ import annotations
+
+import copy
+from collections.abc import Iterable, Mapping
+from importlib import resources
+
+from .case_table import SWEEP_KEYS, ConfigError, case_table, swimmer_case
+from ..errors import ParameterError
+from ..params import RANGES, describe_range
+
+__all__ = ["ConfigError", "SCHEMA_RESOURCE", "load_schema", "validate_schema", "apply_preset",
+           "coerce_overrides", "check_ranges", "check_cycles", "effective_config"]
+
+#: the config schema, package data of panelsim (works from a non-editable install)
+SCHEMA_RESOURCE = ("panelsim", "data/config.schema.yaml")
+
+
+def load_schema(path=None) -> dict:
+    """The config JSON Schema (a dict): the packaged one, or the YAML file at ``path``."""
+    import yaml
+    if path is not None:
+        with open(path) as fh:
+            return yaml.safe_load(fh)
+    package, name = SCHEMA_RESOURCE
+    return yaml.safe_load(resources.files(package).joinpath(name).read_text())
+
+
+def _key_path(path: Iterable) -> str:
+    out = ""
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out or "<top level>"
+
+
+def _allowed_from_schema(sub: Mapping) -> str:
+    """A short human description of what a (sub)schema allows."""
+    if not isinstance(sub, Mapping):
+        return ""
+    parts = []
+    if "enum" in sub:
+        parts.append("one of " + ", ".join(repr(v) for v in sub["enum"]))
+    if sub.get("type") == "array":
+        inner = _allowed_from_schema(sub.get("items", {}))
+        parts.append("a non-empty list" + (f" of {inner}" if inner else ""))
+    lo = sub.get("minimum", sub.get("exclusiveMinimum"))
+    hi = sub.get("maximum", sub.get("exclusiveMaximum"))
+    if lo is not None or hi is not None:
+        left = "[" if "minimum" in sub else "("
+        right = "]" if "maximum" in sub else ")"
+        kind = "integers" if sub.get("type") == "integer" else "numbers"
+        rng = (f"{kind} in {left}{lo if lo is not None else '-inf'}, "
+               f"{hi if hi is not None else 'inf'}{right}")
+        if sub.get("multipleOf"):
+            rng += f", multiples of {sub['multipleOf']}"
+        parts.append(rng)
+    elif sub.get("type") in ("integer", "number", "string", "boolean") and not parts:
+        parts.append(sub["type"])
+    if "properties" in sub and sub.get("additionalProperties") is False:
+        parts.append("keys " + ", ".join(sub["properties"]))
+    if "description" in sub and not parts:
+        parts.append(sub["description"])
+    return "; ".join(parts)
+
+
+def _validator(schema, set_default):
+    import jsonschema
+    cls = jsonschema.validators.validator_for(schema)
+    if set_default:
+        validate_properties = cls.VALIDATORS["properties"]
+
+        def set_defaults(validator, properties, instance, sch):
+            if isinstance(instance, dict):
+                for prop, sub in properties.items():
+                    if isinstance(sub, Mapping) and "default" in sub:
+                        instance.setdefault(prop, copy.deepcopy(sub["default"]))
+            yield from validate_properties(validator, properties, instance, sch)
+
+        cls = jsonschema.validators.extend(cls, {"properties": set_defaults})
+    return cls(schema)
+
+
+def validate_schema(config: dict, schema: dict | None = None, set_default=True) -> dict:
+    """Validate ``config`` in place against the JSON Schema (filling defaults); raise ConfigError.
+
+    The message names the offending key (dotted path) and what the schema allows there.
+    """
+    schema = schema if schema is not None else load_schema()
+    errors = sorted(_validator(schema, set_default).iter_errors(config),
+                    key=lambda e: (len(e.absolute_path), list(map(str, e.absolute_path))))
+    if errors:
+        msgs = []
+        for e in errors[:5]:
+            key = _key_path(e.absolute_path)
+            if e.validator == "additionalProperties":
+                extra = sorted(set(e.instance) - set(e.schema.get("properties", {})))
+                allowed = ", ".join(e.schema.get("properties", {}))
+                msgs.append(f"config key {key}: unknown key(s) {', '.join(map(repr, extra))}; "
+                            f"allowed keys: {allowed}")
+            else:
+                allowed = _allowed_from_schema(e.schema)
+                msgs.append(f"config key {key}: {e.message}"
+                            + (f"; allowed: {allowed}" if allowed else ""))
+        more = f" (and {len(errors) - 5} more)" if len(errors) > 5 else ""
+        raise ConfigError("invalid workflow config: " + " | ".join(msgs) + more)
+    return config
+
+
+def _scalar(value):
+    """A command-line string read as a YAML scalar ('40' -> 40, 'false' -> False, '1e-3' ->
+    0.001); anything else unchanged."""
+    if not isinstance(value, str):
+        return value
+    import yaml
+    try:
+        out = yaml.safe_load(value)
+    except yaml.YAMLError:
+        return value
+    if isinstance(out, str):   # YAML 1.1 reads '1e-3' as a string; Python reads it as a number
+        try:
+            return float(out) if any(c.isdigit() for c in out) else value
+        except ValueError:
+            return value
+    return out if isinstance(out, (bool, int, float)) else value
+
+
+def coerce_overrides(config: dict) -> dict:
+    """Read the string values of every ``numerics`` mapping as YAML scalars (in place).
+
+    Snakemake passes ``--config numerics='{N: 40}'`` as ``{'N': '40'}``; without this the schema
+    would refuse ``'40' is not of type 'integer'``.
+    """
+    def walk(node, in_numerics=False):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                if in_numerics and isinstance(v, str):
+                    node[k] = _scalar(v)
+                else:
+                    walk(v, k == "numerics")
+        elif isinstance(node, list):
+            for v in node:
+                walk(v)
+    if isinstance(config.get("numerics"), str):   # --config numerics=40 (not a mapping)
+        raise ConfigError(f"config key numerics: {config['numerics']!r} is not a mapping; "
+                          "allowed: e.g. --config numerics='{N: 40, N_step: 40}'")
+    walk(config)
+    return config
+
+
+def _merge(base: dict, over: Mapping) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if k == "description":
+            continue
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping) and k == "numerics":
+            out[k] = {**out[k], **copy.deepcopy(dict(v))}
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def apply_preset(config: dict) -> dict:
+    """Return the effective config for ``config['preset']``.
+
+    ``preset: full`` (or no preset) is the config as written. Any other name must be a key of
+    ``config['presets']``; its entries replace the top-level ones, except ``numerics``, which is
+    merged key by key (so a preset says only what it changes).
+    """
+    name = config.get("preset", "full")
+    presets = config.get("presets", {}) or {}
+    if name in (None, "", "full"):
+        out = copy.deepcopy(config)
+    elif name in presets:
+        out = _merge(config, presets[name])
+    else:
+        raise ConfigError(f"config key preset: unknown preset {name!r}; allowed: "
+                          + ", ".join(["full", *presets]))
+    out["preset"] = name or "full"
+    return out
+
+
+def _allowed_for(name):
+    from ..params import OPTIONAL_RANGES
+    if name in RANGES:
+        return f"{describe_range(name)} ({RANGES[name][4]})"
+    if name in OPTIONAL_RANGES:
+        return f"{describe_range(name)} or null ({OPTIONAL_RANGES[name][4]})"
+    if name == "section":
+        from ..body.sections import SECTION_NAMES
+        return str(SECTION_NAMES)
+    if name == "N":
+        return "even integers >= 8"
+    return "see panelsim.params"
+
+
+def check_cycles(numerics: Mapping, where: str = "numerics") -> None:
+    """Cross-field rules without which no case can converge (raise ConfigError).
+
+    Steady state needs ``steady_cycles`` consecutive cycles and is not declared before
+    ``min_cycles``: both must fit within ``max_cycles`` (docs/method.md §2.7).
+    """
+    mx = numerics.get("max_cycles")
+    if mx is None:
+        return
+    for name in ("min_cycles", "steady_cycles"):
+        v = numerics.get(name)
+        if v is not None and v > mx:
+            raise ConfigError(f"config key {where}.{name}: value {v!r} not allowed; allowed: at "
+                              f"most {where}.max_cycles ({mx!r}), else no case can converge")
+
+
+def check_ranges(config: dict) -> None:
+    """Check every sweep value and numerical setting against panelsim.params (RANGES) and the
+    cross-field rules (:func:`check_cycles`)."""
+    from ..params import check_panel_count, check_range
+    from ..body.sections import check_section_name
+    for bname, block in config["sweeps"].items():
+        for key in SWEEP_KEYS:
+            for i, v in enumerate(block.get(key, [])):
+                try:
+                    if key == "N":
+                        check_panel_count(v)
+                    elif key == "section":
+                        check_section_name(v)
+                    elif not (key == "pitch_deg" and v is None):   # None: theta0 from A_star
+                        check_range(key, v)
+                except ParameterError:
+                    raise ConfigError(f"config key sweeps.{bname}.{key}[{i}]: value {v!r} not "
+                                      f"allowed; allowed: {_allowed_for(key)}") from None
+    num = config.get("numerics", {})
+    check_cycles(num)
+    flow = ((config.get("figures") or {}).get("flow") or {}).get("numerics")
+    if flow:
+        check_cycles({**num, **flow}, "figures.flow.numerics")
+    try:
+        swimmer_case({"Li": 0.08, "A_star": 0.5, "DC": 0.5, "f": 1.0}, num)
+    except ParameterError as e:
+        raise ConfigError(f"config key numerics.{e.name}: value {e.value!r} not allowed; "
+                          f"allowed: {e.allowed}") from None
+
+
+def effective_config(config: dict, schema: dict | None = None,
+                     overrides: Mapping | None = None) -> dict:
+    """Validate the raw config, apply its preset, fill defaults, check ranges. Raise ConfigError.
+
+    ``overrides`` are the command line's values (Snakemake's ``--config``, already merged into
+    ``config``): they also win over the preset's, so that ``--config preset=quick
+    numerics='{N: 40}'`` runs the quick sweep at N = 40 (numerics merged key by key).
+    """
+    schema = schema if schema is not None else load_schema()
+    config = coerce_overrides(copy.deepcopy(dict(config)))
+    validate_schema(copy.deepcopy(config), schema, set_default=False)
+    eff = apply_preset(config)
+    over = coerce_overrides(copy.deepcopy(dict(overrides or {})))
+    over = {k: v for k, v in over.items() if k not in ("preset", "presets")}
+    if over and eff["preset"] != "full":
+        eff = _merge(eff, over)
+    validate_schema(eff, schema, set_default=True)
+    check_ranges(eff)
+    if not case_table(eff):   # builds every SwimmerCase: any remaining ParameterError surfaces
+        raise ConfigError("config key sweeps: no cases; allowed: at least one block with values")
+    return eff
+
