@@ -57,7 +57,7 @@ class Swimmer:
 
     def step(self):
         """One time step; returns the wall time (s) of solve + advance_wake alone."""
-        from panelsim.flow.forces import drag_law
+        from panelsim.dynamics.forward import drag_law
 
         t = self.n * self.dt
         th, thd, _ = self.kin(t)

@@ -1,10 +1,5 @@
 """panelsim: unsteady 2-D boundary-element method for self-propelled pitching swimmers."""
-from importlib.metadata import PackageNotFoundError, version as _version
-
-try:
-    __version__ = _version("panelsim")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0+unknown"
+from ._version import __version__
 
 from pathlib import Path as _Path
 
@@ -14,9 +9,17 @@ from .numba_cache import drop_stale_caches as _drop_stale_caches
 # against its own file only, not against the callees it compiled in)
 _drop_stale_caches(_Path(__file__).resolve().parent)
 
+import sys as _sys
+
 from . import io  # noqa: F401  (panelsim.io.write_dataset etc.)
+from .flow import kernels
+
+# ``import panelsim.kernels`` and ``from panelsim.kernels import ...`` keep working (the kernels
+# live in panelsim.flow.kernels)
+_sys.modules[__name__ + ".kernels"] = kernels
 from .errors import NotConvergedError, ParameterError, SolverDivergenceError
-from .params import Numerics, PrescribedCase, SwimmerCase
+from .params import Numerics
+from .runs.cases import PrescribedCase, SwimmerCase
 
 __all__ = [
     "__version__", "ParameterError", "SolverDivergenceError", "NotConvergedError",

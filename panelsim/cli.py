@@ -17,8 +17,8 @@ import logging
 import sys
 
 from .errors import ParameterError, SolverDivergenceError
-from .params import (CASE_NUMERICS, NUMERICS_FIELDS, RANGES, PrescribedCase, SwimmerCase,
-                     check_can_converge, check_value, describe)
+from .params import CASE_NUMERICS, NUMERICS_FIELDS, RANGES, check_can_converge, check_value, describe
+from .runs.cases import PrescribedCase, SwimmerCase
 
 EXIT_OK, EXIT_BAD_PARAMETER, EXIT_FAILED = 0, 2, 3
 

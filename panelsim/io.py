@@ -28,6 +28,7 @@ import tempfile
 import numpy as np
 import xarray as xr
 
+from ._version import __version__
 from .errors import ParameterError
 
 # name -> (units, long_name, seed equation or reference)
@@ -202,8 +203,6 @@ def _attr_value(v):
 
 def build_dataset(kind, inputs: dict, series: dict, scalars: dict, wall_time=None, **extra_coords):
     """Assemble a dataset: ``series`` maps a dimension name to {variable: 1-D array}."""
-    from . import __version__
-
     data_vars = {}
     coords = {}
     for dim, variables in series.items():

@@ -22,6 +22,7 @@ import dataclasses
 import math
 import os
 import numbers
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -83,7 +84,7 @@ EVEN = frozenset({"N"})
 CHOICES = {
     "wake_method": ("fast", "direct"),
     "acceleration": ("none", "newton"),
-    # open-ended: any NACA 4-digit code (checked by panelsim.body.sections.check_section_name)
+    # open-ended: any NACA 4-digit code (checked by check_section_name)
     "section": ("teardrop", "vandevooren", "nacaMPTT"),
 }
 #: u0 may also be this word (Garrick-based starting speed, panelsim.runs.swimmer.scaling_initial_speed)
@@ -150,6 +151,38 @@ def check_panel_count(N):
     return check_range("N", N)
 
 
+#: the section names a case accepts (the sections themselves: panelsim.body.sections)
+SECTION_NAMES = "'teardrop', 'vandevooren' or 'nacaMPTT' (e.g. naca0012, naca2412)"
+_NACA_RE = re.compile(r"^naca\s*(\d)(\d)(\d\d)$")
+
+
+def naca_digits(name, param="section"):
+    """The digits (M, P, TT) of a NACA 4-digit code 'nacaMPTT' (case-insensitive), after
+    Abbott & von Doenhoff (1959) sect. 6.4; ParameterError (naming ``param``) if malformed."""
+    s = str(name).strip().lower()
+    mt = _NACA_RE.match(s)
+    allowed = ("NACA 4-digit 'nacaMPTT': M camber % (0-9), P its position in tenths (1-9, or 0 "
+               "when M = 0), TT thickness % (01-50)")
+    if not mt:
+        raise ParameterError(param, name, allowed)
+    M, P, TT = int(mt.group(1)), int(mt.group(2)), int(mt.group(3))
+    if not (1 <= TT <= 50) or (M > 0 and P == 0) or (M == 0 and P != 0):
+        raise ParameterError(param, name, allowed)
+    return M, P, TT
+
+
+def check_section_name(name, param="section"):
+    """Canonical name ('teardrop', 'vandevooren', 'naca2412'); ParameterError unless ``name`` is
+    a section panelsim.body.sections.make_section knows (cheap: no panelling)."""
+    key = str(name).strip().lower()
+    if key in ("teardrop", "vandevooren"):
+        return key
+    if key.startswith("naca"):
+        M, P, TT = naca_digits(key, param)
+        return f"naca{M:d}{P:d}{TT:02d}"
+    raise ParameterError(param, name, SECTION_NAMES)
+
+
 def check_choice(name, value):
     if not isinstance(value, str) or value not in CHOICES[name]:
         raise ParameterError(name, value, describe(name))
@@ -165,8 +198,6 @@ def check_value(name, value, kind):
         return bool(value)
     if kind == "str":
         if name == "section":          # any NACA 4-digit code: canonical name, e.g. 'naca0012'
-            from .body.sections import check_section_name
-
             return check_section_name(value, "section")
         return check_choice(name, value)
     if kind == "float | None":        # pitch_deg: None means "theta0 from A_star"
@@ -197,7 +228,7 @@ def check_value(name, value, kind):
     raise TypeError(f"field {name}: annotation {kind!r} has no check in panelsim.params")
 
 
-def _check_fields(obj):
+def check_fields(obj):
     """Check and normalise every dataclass field of ``obj`` (a frozen dataclass)."""
     for f in dataclasses.fields(obj):
         value = check_value(f.name, getattr(obj, f.name), str(f.type))
@@ -254,7 +285,7 @@ class Numerics:
         "help": "exact Krasny kernel within this many delta (targets off the wake: body points)"})
 
     def __post_init__(self):
-        _check_fields(self)
+        check_fields(self)
 
 
 NUMERICS_FIELDS = {f.name: f for f in dataclasses.fields(Numerics)}
@@ -296,21 +327,6 @@ def _as_dict(self):
     return d
 
 
-def _check_gait(case):
-    """Cross-field checks of the gait (docs/method.md §6), cheap enough for construction: a gait
-    file is read and splined (bad file -> ParameterError naming gait_file), the other gaits are
-    built (an unreachable A_star target -> ParameterError naming A_star).  The gait is cached on
-    the case (not a field: identity and equality are unaffected)."""
-    if case.gait_file is not None and (case.heave != 0.0 or case.pitch_deg is not None):
-        raise ParameterError("gait_file", case.gait_file,
-                             "alone: leave heave = 0 and pitch_deg = None (the file defines the "
-                             "motion)")
-    from .motion.case_gait import case_gait, is_seed_gait
-
-    if not is_seed_gait(case):
-        object.__setattr__(case, "_gait_cache", case_gait(case))
-
-
 #: the numerical settings every case carries, derived from Numerics (same names, types, defaults)
 _CaseNumerics = dataclasses.make_dataclass(
     "_CaseNumerics",
@@ -323,46 +339,7 @@ _CaseNumerics = dataclasses.make_dataclass(
                "__module__": __name__})
 
 
-@dataclass(frozen=True)
-class PrescribedCase(_GaitFields, _CaseNumerics):
-    """A foil towed at constant speed U, pitching about its leading edge (the seed's gait) or
-    moving with any gait and section of the gait fields (docs/method.md §6;
-    :mod:`panelsim.motion.case_gait` says how A_star, heave, pitch_deg and gait_file combine).
-
-    ``f = k U / chord`` must lie in RANGES['f'] (checked, naming k).
-    """
-
-    A_star: float = 0.5
-    k: float = 1.0                   # reduced frequency f c / U
-    U: float = 0.1                   # towing speed, m/s
-    DC: float = 1.0
-    n_cycles: int = 8
-    thickness: float = 0.1
-    chord: float = 0.07
-    rho: float = 1000.0
-    envelope_m: float = 9.0
-    # the exact reference by default for towed foils: strong-wake loads move ~1e-3 with the far
-    # wake frozen at 15 c (docs/method.md §2.11)
-    wake_method: str = "direct"
-
-    def __post_init__(self):
-        _check_fields(self)
-        f = self.k * self.U / self.chord
-        try:
-            check_range("f", f)
-        except ParameterError:
-            raise ParameterError("k", self.k, f"such that f = k U / chord = {f:.3g} Hz lies in "
-                                 f"{describe_range('f')} Hz (U={self.U}, chord={self.chord})"
-                                 ) from None
-        _check_steps_per_cycle(self)
-        _check_gait(self)
-
-    @property
-    def f(self) -> float:
-        return self.k * self.U / self.chord
-
-
-def _check_steps_per_cycle(case):
+def check_steps_per_cycle(case):
     # time steps per cycle N_step / DC: beyond this a run cannot fit in memory or time
     max_steps = 1e7
     if case.N_step / case.DC > max_steps:
@@ -385,41 +362,3 @@ def check_can_converge(case):
             raise ParameterError(name, getattr(case, name),
                                  f"integers <= max_cycles = {case.max_cycles} (steady state "
                                  "needs max_cycles >= min_cycles, steady_cycles)")
-
-
-@dataclass(frozen=True)
-class SwimmerCase(_GaitFields, _CaseNumerics):
-    """The seed's self-propelled swimmer: virtual body with drag law + pitching teardrop, or
-    any gait and section of the gait fields (docs/method.md §6; see :mod:`panelsim.motion.case_gait`)."""
-
-    Li: float = 0.08
-    A_star: float = 0.5
-    DC: float = 0.5
-    f: float = 1.0
-    m_star: float = 3.86
-    S_wp: float = 8.0
-    chord: float = 0.07
-    thickness: float = 0.1
-    rho: float = 1000.0
-    envelope_m: float = 9.0
-    u0: float | str = 0.1            # m/s, or "scaling" (Garrick-based estimate of the final speed)
-    tolerance: float = 1e-4          # steady state when |C_T,net| < tolerance (seed) ...
-    steady_cycles: int = 2           # ... in this many consecutive cycles (means over them) ...
-    min_cycles: int = 3              # ... and not before this many cycles (start-up transient)
-    max_cycles: int = 400
-    # steady-state acceleration: "none" (the seed's plain run) or "newton" speed restarts
-    # (panelsim.runs.steady_state; docs/method.md §2.7)
-    acceleration: str = "none"
-
-    def __post_init__(self):
-        _check_fields(self)
-        _check_steps_per_cycle(self)
-        _check_gait(self)
-
-    @property
-    def C_D(self) -> float:
-        return self.Li / self.S_wp
-
-    def mass(self) -> float:
-        """Body mass per unit span, kg/m: m = m* rho S_p c with S_p = c * 1 m."""
-        return self.m_star * self.rho * self.chord * self.chord

@@ -117,16 +117,6 @@ def vandevooren(N=150, epsilon=0.05, tau_deg=18.0, chord=1.0, collocation_inset=
     return panel_section(x, z, chord, None, collocation_inset)
 
 
-def make_section(airfoil, N, chord, thickness=0.1, collocation_inset=0.15, epsilon=0.05,
-                 tau_deg=18.0) -> Section:
-    """A section by name: 'teardrop', 'vandevooren' or a NACA 4-digit code such as 'naca0012'
-    (see :func:`panelsim.body.sections.make_section`; errors name the parameter ``airfoil``)."""
-    from .sections import make_section as _make
-
-    return _make(airfoil, N, chord, thickness, collocation_inset, epsilon, tau_deg,
-                 param="airfoil")
-
-
 def to_inertial(xb, zb, x_le, z_le, theta):
     """Map body-frame points to the inertial frame: pitch theta (nose up positive) about the LE.
 

@@ -19,18 +19,15 @@ surface; node order and normals are those of :func:`panelsim.body.geometry.teard
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import ParameterError
 from .geometry import Section, panel_section, teardrop, vandevooren
-from ..params import check_panel_count
+from ..params import SECTION_NAMES, check_panel_count, check_section_name, naca_digits  # noqa: F401
 
 NACA_THICKNESS_COEFFS = (0.2969, -0.1260, -0.3516, 0.2843, -0.1036)   # closed trailing edge
-SECTION_NAMES = "'teardrop', 'vandevooren' or 'nacaMPTT' (e.g. naca0012, naca2412)"
-_NACA_RE = re.compile(r"^naca\s*(\d)(\d)(\d\d)$")
 
 
 @dataclass(frozen=True)
@@ -68,16 +65,8 @@ class Naca4:
 
 def parse_naca(name, param="section"):
     """'nacaMPTT' (case-insensitive) -> :class:`Naca4`; ParameterError (naming ``param``) if
-    malformed."""
-    s = str(name).strip().lower()
-    mt = _NACA_RE.match(s)
-    allowed = ("NACA 4-digit 'nacaMPTT': M camber % (0-9), P its position in tenths (1-9, or 0 "
-               "when M = 0), TT thickness % (01-50)")
-    if not mt:
-        raise ParameterError(param, name, allowed)
-    M, P, TT = int(mt.group(1)), int(mt.group(2)), int(mt.group(3))
-    if not (1 <= TT <= 50) or (M > 0 and P == 0) or (M == 0 and P != 0):
-        raise ParameterError(param, name, allowed)
+    malformed (the name's grammar: :func:`panelsim.params.naca_digits`)."""
+    M, P, TT = naca_digits(name, param)
     return Naca4(m=M / 100.0, p=P / 10.0, t=TT / 100.0)
 
 
@@ -129,15 +118,4 @@ def make_section(name, N, chord, thickness=0.1, collocation_inset=0.15, epsilon=
         return vandevooren(N, epsilon, tau_deg, chord, collocation_inset)
     if key.startswith("naca"):
         return naca4(N, parse_naca(key, param), chord, collocation_inset)
-    raise ParameterError(param, name, SECTION_NAMES)
-
-
-def check_section_name(name, param="section"):
-    """Canonical name ('teardrop', 'vandevooren', 'naca2412'); ParameterError unless ``name`` is
-    a section make_section knows (no panelling, cheap: use it to validate case parameters)."""
-    key = str(name).strip().lower()
-    if key in ("teardrop", "vandevooren"):
-        return key
-    if key.startswith("naca"):
-        return parse_naca(key, param).code
     raise ParameterError(param, name, SECTION_NAMES)

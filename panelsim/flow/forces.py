@@ -37,8 +37,3 @@ def pressure_loads(pressure, length, nx, nz, vpx, vpz):
     fjx, fjz = -pl * nx, -pl * nz
     return Loads(fx=float(fjx.sum()), fz=float(fjz.sum()),
                  power=float(-(fjx * vpx + fjz * vpz).sum()))
-
-
-def drag_law(rho, C_D, S_w, U):
-    """Seed eq. draglaw: D = 1/2 rho C_D S_w U^2, N/m (opposes the motion)."""
-    return 0.5 * rho * C_D * S_w * U * abs(U)

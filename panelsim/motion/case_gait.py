@@ -28,9 +28,60 @@ import math
 import os
 from dataclasses import dataclass
 
-from .gaits import Gait, Intermittent, Motion, Pitch, TabulatedGait, build_gait, nominal_a_star
+from .gaits import (Gait, HeavePitch, Intermittent, Motion, Pitch, TabulatedGait, _check_finite,
+                    _is_real, a_star_of_gait, check_pivot, theta0_for_a_star)
+from ..errors import ParameterError
 from .kinematics import PitchKinematics
 from ..body.sections import make_section
+
+
+def nominal_a_star(gait: Gait, chord):
+    """A* used to normalise C_T and C_P: that of the un-enveloped motion (the seed normalises a
+    burst-and-coast swimmer by its nominal A*, not the enveloped 0.98 of it; docs/method.md §2.6).
+    The seed's PitchKinematics returns its A_star exactly."""
+    if isinstance(gait, PitchKinematics):
+        return float(gait.A_star)
+    if isinstance(gait, Intermittent):
+        return a_star_of_gait(gait.gait, chord)
+    return a_star_of_gait(gait, chord)
+
+
+def build_gait(f, chord, *, A_star=None, pitch_deg=None, heave=0.0, phase_deg=0.0, pivot=0.0,
+               DC=1.0, envelope_m=9.0, envelope_power=1, gait_file=None) -> Gait:
+    """The gait of a case, from the fields a user sets (CLI / dataclasses / workflow).
+
+    f : Hz.  chord : m.  A_star : target peak-to-peak TE amplitude / c (theta0 solved for with
+    :func:`theta0_for_a_star` on the continuous motion), or pitch_deg : theta0 in degrees; not
+    both.  heave : h0 / c.  phase_deg : pitch leads heave, degrees.  pivot : x_p / c.
+    DC, envelope_m, envelope_power : burst-and-coast (:class:`Intermittent`).  gait_file : a CSV
+    of one period (:meth:`TabulatedGait.from_csv`; then f, A_star, pitch_deg, heave, phase_deg
+    must be left unset / at their defaults: the file defines the motion).
+
+    The seed's gait (A_star given, no heave, pivot 0, phase 0) returns
+    :class:`panelsim.motion.kinematics.PitchKinematics` itself, so its numbers do not move.
+    """
+    if not _is_real(heave) or heave < 0:
+        raise ParameterError("heave", heave, "[0, inf) (h0/c)")
+    _check_finite("phase_deg", phase_deg, "a finite angle in degrees")
+    check_pivot(pivot)
+    if gait_file is not None:
+        if A_star is not None or pitch_deg is not None or heave or phase_deg:
+            raise ParameterError("gait_file", gait_file,
+                                 "alone: A_star, pitch_deg, heave, phase_deg come from the file")
+        base = TabulatedGait.from_csv(gait_file, pivot=pivot)
+    else:
+        if (A_star is None) == (pitch_deg is None):
+            raise ParameterError("A_star", A_star, "exactly one of A_star and pitch_deg")
+        if A_star is not None and heave == 0 and pivot == 0 and phase_deg == 0:
+            return PitchKinematics(A_star, f, DC, envelope_m)
+        phase = math.radians(phase_deg)
+        if A_star is not None:
+            theta0 = theta0_for_a_star(A_star, heave * chord, f, phase, pivot, chord)
+        else:
+            _check_finite("pitch_deg", pitch_deg, "a finite angle in degrees")
+            theta0 = math.radians(pitch_deg)
+        base = HeavePitch.from_amplitudes(heave * chord, theta0, f, phase, pivot)
+    return base if DC == 1.0 else Intermittent(base, DC, envelope_m, envelope_power)
 
 
 def is_seed_gait(case) -> bool:

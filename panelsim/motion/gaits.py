@@ -27,11 +27,22 @@ from scipy import optimize
 from scipy.interpolate import CubicSpline
 
 from ..errors import ParameterError
-from .kinematics import burst_envelope
 
 PIVOT_RANGE = (-0.5, 1.5)      # x_p / c, inclusive
 MIN_GAIT_SAMPLES = 8           # a gait file needs at least this many rows
 PERIODIC_RTOL = 1e-6           # last row must repeat the first to this fraction of the range
+
+
+def burst_envelope(t_hat, m):
+    """Seed eq. smoothing: y_s = -tanh(m t_hat) tanh(m (t_hat - 1)) and its first two derivatives
+    with respect to t_hat (time in burst periods, docs/method.md §2.6)."""
+    a = np.tanh(m * t_hat)
+    b = np.tanh(m * (t_hat - 1.0))
+    A, B = 1.0 - a * a, 1.0 - b * b
+    y = -a * b
+    y1 = -m * (A * b + a * B)
+    y2 = 2.0 * m * m * (a * b * A + a * b * B - A * B)
+    return y, y1, y2
 
 
 class Motion(NamedTuple):
@@ -522,56 +533,3 @@ def theta0_for_a_star(A_star, h0, f=1.0, phase=0.0, pivot=0.0, chord=1.0, DC=1.0
         prev = cur
     raise ParameterError("A_star", A_star,
                          f"reachable with h0={h0}, phase={phase}, pivot={pivot} and |theta0| < pi/2")
-
-
-def nominal_a_star(gait: Gait, chord):
-    """A* used to normalise C_T and C_P: that of the un-enveloped motion (the seed normalises a
-    burst-and-coast swimmer by its nominal A*, not the enveloped 0.98 of it; docs/method.md §2.6).
-    The seed's PitchKinematics returns its A_star exactly."""
-    from .kinematics import PitchKinematics
-
-    if isinstance(gait, PitchKinematics):
-        return float(gait.A_star)
-    if isinstance(gait, Intermittent):
-        return a_star_of_gait(gait.gait, chord)
-    return a_star_of_gait(gait, chord)
-
-
-def build_gait(f, chord, *, A_star=None, pitch_deg=None, heave=0.0, phase_deg=0.0, pivot=0.0,
-               DC=1.0, envelope_m=9.0, envelope_power=1, gait_file=None) -> Gait:
-    """The gait of a case, from the fields a user sets (CLI / dataclasses / workflow).
-
-    f : Hz.  chord : m.  A_star : target peak-to-peak TE amplitude / c (theta0 solved for with
-    :func:`theta0_for_a_star` on the continuous motion), or pitch_deg : theta0 in degrees; not
-    both.  heave : h0 / c.  phase_deg : pitch leads heave, degrees.  pivot : x_p / c.
-    DC, envelope_m, envelope_power : burst-and-coast (:class:`Intermittent`).  gait_file : a CSV
-    of one period (:meth:`TabulatedGait.from_csv`; then f, A_star, pitch_deg, heave, phase_deg
-    must be left unset / at their defaults: the file defines the motion).
-
-    The seed's gait (A_star given, no heave, pivot 0, phase 0) returns
-    :class:`panelsim.motion.kinematics.PitchKinematics` itself, so its numbers do not move.
-    """
-    from .kinematics import PitchKinematics
-
-    if not _is_real(heave) or heave < 0:
-        raise ParameterError("heave", heave, "[0, inf) (h0/c)")
-    _check_finite("phase_deg", phase_deg, "a finite angle in degrees")
-    check_pivot(pivot)
-    if gait_file is not None:
-        if A_star is not None or pitch_deg is not None or heave or phase_deg:
-            raise ParameterError("gait_file", gait_file,
-                                 "alone: A_star, pitch_deg, heave, phase_deg come from the file")
-        base = TabulatedGait.from_csv(gait_file, pivot=pivot)
-    else:
-        if (A_star is None) == (pitch_deg is None):
-            raise ParameterError("A_star", A_star, "exactly one of A_star and pitch_deg")
-        if A_star is not None and heave == 0 and pivot == 0 and phase_deg == 0:
-            return PitchKinematics(A_star, f, DC, envelope_m)
-        phase = math.radians(phase_deg)
-        if A_star is not None:
-            theta0 = theta0_for_a_star(A_star, heave * chord, f, phase, pivot, chord)
-        else:
-            _check_finite("pitch_deg", pitch_deg, "a finite angle in degrees")
-            theta0 = math.radians(pitch_deg)
-        base = HeavePitch.from_amplitudes(heave * chord, theta0, f, phase, pivot)
-    return base if DC == 1.0 else Intermittent(base, DC, envelope_m, envelope_power)

@@ -19,18 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..params import check_range
-
-
-def burst_envelope(t_hat, m):
-    """Seed eq. smoothing: y_s = -tanh(m t_hat) tanh(m (t_hat - 1)) and its first two derivatives
-    with respect to t_hat (time in burst periods, docs/method.md §2.6)."""
-    a = np.tanh(m * t_hat)
-    b = np.tanh(m * (t_hat - 1.0))
-    A, B = 1.0 - a * a, 1.0 - b * b
-    y = -a * b
-    y1 = -m * (A * b + a * B)
-    y2 = 2.0 * m * m * (a * b * A + a * b * B - A * B)
-    return y, y1, y2
+from .gaits import Intermittent, Motion, Pitch, burst_envelope
 
 
 @dataclass(frozen=True)
@@ -62,15 +51,11 @@ class PitchKinematics:
 
     def as_gait(self):
         """The same motion built from the composable parts of :mod:`panelsim.motion.gaits`."""
-        from .gaits import Intermittent, Pitch
-
         return Intermittent(Pitch(self.theta0, self.f), self.DC, self.envelope_m)
 
     def motion(self, t):
         """The :class:`panelsim.motion.gaits.Motion` at t: this pitch (bit-identical to ``self(t)``)
         and no heave."""
-        from .gaits import Motion
-
         th, thd, thdd = self(t)
         z = np.zeros(np.shape(th))
         return Motion(z, z, z, th, thd, thdd)

@@ -1,1 +1,2 @@
-"""panelsim.post."""
+"""After a run: flow fields from snapshots (:mod:`.flowfield`) and the figures
+(:mod:`.plotting`)."""

@@ -10,11 +10,12 @@ import numpy as np
 from ..flow.bem import BodyPose, BodySystem, solve_doublets, surface_velocity
 from ..flow.forces import body_pressure, pressure_loads
 from ..motion.case_gait import case_a_star, case_gait, case_section
-from ..body.geometry import make_section
 from ..io import build_dataset
 from .metrics import coefficients, window_mean
-from ..body.sections import check_section_name
-from ..params import PrescribedCase, check_panel_count, check_range, require
+from ..body.sections import make_section
+from ..params import check_section_name
+from ..params import check_panel_count, check_range, require
+from .cases import PrescribedCase
 from ..flow.simulation import Simulation
 from .swimmer import gait_scalars
 
@@ -88,7 +89,8 @@ def steady_solve(airfoil="vandevooren", alpha_deg=5.0, N=200, epsilon=0.05, tau_
     for name, value in (("alpha_deg", alpha_deg), ("thickness", thickness), ("chord", chord),
                         ("U", U), ("rho", rho), ("collocation_inset", collocation_inset)):
         check_range(name, value)
-    section = make_section(airfoil, N, chord, thickness, collocation_inset, epsilon, tau_deg)
+    section = make_section(airfoil, N, chord, thickness, collocation_inset, epsilon, tau_deg,
+                           param="airfoil")
     body = BodySystem.assemble(section)
     alpha = math.radians(alpha_deg)
     pose = BodyPose.place(body, 0.0, 0.0, alpha, 0.0, -U)

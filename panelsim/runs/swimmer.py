@@ -21,14 +21,20 @@ import numpy as np
 
 from ..errors import SolverDivergenceError
 from ..motion.case_gait import case_a_star, case_gait, case_section
-from ..flow.forces import drag_law
+from ..dynamics.forward import drag_law, forward_step, forward_step_failure
 from ..io import build_dataset
-from .metrics import coefficients, cumulative_trapezoid
-from ..params import SwimmerCase, require
+from .metrics import coefficients
+from .recording import TimeSeries, cycle_means
+from ..params import require
+from .cases import SwimmerCase
 from ..flow.simulation import Simulation
 from .steady_state import finish_record, speed_policy
 
 log = logging.getLogger("panelsim")
+
+#: the per-step records of a run (panelsim.runs.recording.TimeSeries)
+SERIES_NAMES = ("time", "theta", "U", "x_le", "thrust", "drag", "power", "lift", "h", "moment",
+                "power_heave", "power_pitch")
 
 
 def scaling_initial_speed(case: SwimmerCase, A_star=None) -> float:
@@ -84,42 +90,6 @@ class Snapshot:
     h_dot: float = 0.0   # its rate, m/s
 
 
-class _Series:
-    """Growing per-step records (amortised O(1) append)."""
-
-    NAMES = ("time", "theta", "U", "x_le", "thrust", "drag", "power", "lift", "h", "moment",
-             "power_heave", "power_pitch")
-
-    def __init__(self, capacity):
-        self.n = 0
-        self.data = {k: np.empty(capacity) for k in self.NAMES}
-
-    def append(self, **values):
-        if self.n == self.data["time"].shape[0]:
-            for k, v in self.data.items():
-                self.data[k] = np.concatenate([v, np.empty_like(v)])
-        for k, v in values.items():
-            self.data[k][self.n] = v
-        self.n += 1
-
-    def view(self):
-        return {k: v[: self.n] for k, v in self.data.items()}
-
-
-def _cycle_means(series, t0, t1, names):
-    """Exact means over [t0, t1] of the piecewise-linear records (fractional steps at the ends)."""
-    t = series["time"]
-    i0 = max(int(np.searchsorted(t, t0)) - 1, 0)
-    i1 = int(np.searchsorted(t, t1)) + 1
-    tt = t[i0:i1]
-    out = {}
-    for name in names:
-        y = series[name][i0:i1]
-        cum = cumulative_trapezoid(tt, y)
-        out[name] = float((np.interp(t1, tt, cum) - np.interp(t0, tt, cum)) / (t1 - t0))
-    return out
-
-
 def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
     """Run the self-propelled swimmer to steady state (or its cycle limit).
 
@@ -153,7 +123,7 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
     u0 = (scaling_initial_speed(case, A_actual) if case.u0 == "scaling" else float(case.u0))
     accel = speed_policy(case, m, T_cycle)   # speed restarts (panelsim.runs.steady_state)
     steps_per_cycle = T_cycle / dt
-    series = _Series(int(steps_per_cycle * min(case.max_cycles, 50)) + 16)
+    series = TimeSeries(SERIES_NAMES, int(steps_per_cycle * min(case.max_cycles, 50)) + 16)
     snapshots = []
     pending_snaps = []     # absolute times, filled once the final cycle is known
     want_snaps = sorted(snapshot_cycle_fractions or [])
@@ -191,23 +161,20 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
                 h_dot=float(mo.h_dot)))
         if stop_time is not None and t >= stop_time - 0.5 * dt:
             break
-        # loose coupling (Borazjani et al. 2009 as in the seed)
-        U_next = U + (thrust - drag) / m * dt
-        x_le -= 0.5 * (U_next + U) * dt
-        if not (math.isfinite(U_next) and math.isfinite(thrust)):
-            raise SolverDivergenceError(f"non-finite speed or thrust at t={t:.4f} s (step {n})")
-        if U_next <= 0.0 or U_next > 100.0 * max(u0, case.f * case.chord):
-            raise SolverDivergenceError(
-                f"swimming speed diverged: U={U_next:.4g} m/s at t={t:.4f} s (step {n})")
+        # loose coupling (Borazjani et al. 2009 as in the seed; panelsim.dynamics.forward)
+        U_next, x_le = forward_step(U, x_le, thrust, drag, m, dt)
+        failure = forward_step_failure(U_next, thrust, u0, case.f, case.chord)
+        if failure:
+            raise SolverDivergenceError(f"{failure} at t={t:.4f} s (step {n})")
         sim.advance_wake()
         U = U_next
         n += 1
         if stop_time is None and t + 1e-9 * dt >= next_cycle_end:
             rec = series.view()
-            means = _cycle_means(rec, next_cycle_end - T_cycle, next_cycle_end,
+            means = cycle_means(rec, next_cycle_end - T_cycle, next_cycle_end,
                                  ("U", "thrust", "drag", "power", "lift"))
             rec_tu = {"time": rec["time"], "TU": rec["thrust"] * rec["U"]}
-            means["TU"] = _cycle_means(rec_tu, next_cycle_end - T_cycle, next_cycle_end,
+            means["TU"] = cycle_means(rec_tu, next_cycle_end - T_cycle, next_cycle_end,
                                        ("TU",))["TU"]
             ctnet = (means["thrust"] - means["drag"]) / (case.rho * S_p * means["U"] ** 2)
             means["C_T_net"] = ctnet
@@ -276,7 +243,7 @@ def gait_scalars(rec, t0, t1, rho, chord, U, A_star_actual):
     """Means over [t0, t1] of the pitching moment about the pivot and of the heave and pitch
     powers (docs/method.md §6), the moment's coefficient C_M = M / (rho U^2 c^2 / 2) (mean and
     half peak-to-peak amplitude), and the A* that normalises C_T and C_P."""
-    means = _cycle_means(rec, t0, t1, ("moment", "power_heave", "power_pitch"))
+    means = cycle_means(rec, t0, t1, ("moment", "power_heave", "power_pitch"))
     inside = (rec["time"] >= t0 - 1e-12 * t1) & (rec["time"] <= t1 * (1 + 1e-12))
     q = 0.5 * rho * U * U * chord * chord
     M_amp = 0.5 * float(np.ptp(rec["moment"][inside])) if inside.any() else np.nan

@@ -19,7 +19,7 @@ from __future__ import annotations
 import dataclasses
 
 from ..errors import ParameterError
-from ..params import PrescribedCase, SwimmerCase
+from ..runs.cases import PrescribedCase, SwimmerCase
 from .simulate import SchoolCase, SchoolMember
 
 KINDS = {"swimmer": SwimmerCase, "prescribed": PrescribedCase}

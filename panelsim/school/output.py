@@ -8,6 +8,7 @@ import numpy as np
 import xarray as xr
 
 from ..io import VARIABLES, build_dataset
+from .bodies import body_coefficients, swimmer_steady
 
 # name -> (units, long_name)
 SCHOOL_VARIABLES = {
@@ -74,7 +75,7 @@ def _group(ds, kind, U, P, m):
 
 def single_body_dataset(lone: xr.Dataset, school) -> xr.Dataset:
     """The lone body's Dataset with a body dimension of length 1 (values unchanged)."""
-    from ..params import SwimmerCase
+    from ..runs.cases import SwimmerCase
 
     case = school.bodies[0].case
     sw = isinstance(case, SwimmerCase)
@@ -109,11 +110,10 @@ def school_dataset(school, bodies, times, gaps, converged, T_cycle, pushed_out, 
                    status=None):
     """Dataset of a coupled school run (bodies: the run's _Body objects, images excluded);
     ``status`` overrides the status attribute (e.g. a run stopped by a collision)."""
-    from .simulate import _swimmer_steady, body_coefficients
 
     M = len(bodies)
     n_cyc = len(gaps)
-    series = {name: np.array([b.rec[name] for b in bodies]) for name in bodies[0].rec}
+    series = {name: np.array([b.rec.view()[name] for b in bodies]) for name in bodies[0].rec.data}
     cyc = {f"{name}_cycle": np.array([[c[name] for c in b.cycles] for b in bodies])
            for name in ("U", "thrust", "power", "C_T_net")}
     cyc["gap_cycle"] = np.array(gaps).T
@@ -121,7 +121,7 @@ def school_dataset(school, bodies, times, gaps, converged, T_cycle, pushed_out, 
                                            "lift_mean", "C_T", "C_P", "eta", "CoT", "St")}
     body_conv = np.zeros(M, dtype=int)
     for k, b in enumerate(bodies):
-        steady = b.swimmer and _swimmer_steady(b)
+        steady = b.swimmer and swimmer_steady(b)
         body_conv[k] = int(steady or not b.swimmer)
         nwin = b.case.steady_cycles if (b.swimmer and converged) else 1
         last, coef = body_coefficients(b, b.cycles[-nwin:])

@@ -30,41 +30,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..motion.case_gait import case_a_star, case_gait, case_section
+from ..motion.case_gait import case_gait, case_section
+from ..dynamics.forward import forward_step, forward_step_failure
 from ..errors import ParameterError, SolverDivergenceError
-from ..flow.forces import drag_law
-from ..runs.metrics import coefficients
+from .bodies import Body, cycle_record, member_gait, swimmer_steady, thrust_scale
 from .multibody import BodyState, OverlapError, SchoolSimulation, check_no_overlap
-from ..params import PrescribedCase, SwimmerCase
-from ..flow.simulation import Simulation
-
-
-@dataclass(frozen=True)
-class ShiftedGait:
-    """A gait delayed by ``lag`` seconds and optionally mirrored about the chord line
-    (theta -> -theta, h -> -h): motion(t) = +-gait.motion(t - lag)."""
-
-    gait: object
-    lag: float = 0.0
-    mirror: bool = False
-
-    @property
-    def pivot(self):
-        return self.gait.pivot
-
-    @property
-    def T_burst(self):
-        return self.gait.T_burst
-
-    @property
-    def T_cycle(self):
-        return self.gait.T_cycle
-
-    def motion(self, t):
-        m = self.gait.motion(t - self.lag if self.lag else t)
-        if not self.mirror:
-            return m
-        return type(m)(*(-np.asarray(v) for v in m))
+from ..runs.cases import PrescribedCase, SwimmerCase
 
 
 def _real(name, value, lo=-math.inf, hi=math.inf, where=""):
@@ -192,7 +163,7 @@ def _initial_poses(school, bodies=None):
     poses = []
     for b in bodies:
         sec = case_section(b.case)
-        g = _member_gait(b)
+        g = member_gait(b)
         mo = g.motion(0.0)
         poses.append(BodyPose.place(_LightBody(sec), b.x0 * c0, b.z0 * c0 + float(mo.h),
                                     float(mo.theta), 0.0, 0.0, 0.0, g.pivot))
@@ -230,46 +201,6 @@ def _images(school):
         return []
     return [dataclasses.replace(b, z0=2.0 * school.wall_z - b.z0, mirror=not b.mirror)
             for b in school.bodies]
-
-
-def _member_gait(b: SchoolMember):
-    g = case_gait(b.case)
-    lag = b.phase_deg / 360.0 * g.T_cycle
-    if lag == 0.0 and not b.mirror:
-        return g
-    return ShiftedGait(g, lag, b.mirror)
-
-
-# ----------------------------------------------------------------------------------------------
-class _Body:
-    """Run state and records of one body of the school."""
-
-    def __init__(self, member: SchoolMember, c0: float, image_of=None):
-        case = member.case
-        self.member, self.case, self.image_of = member, case, image_of
-        self.swimmer = isinstance(case, SwimmerCase)
-        self.gait = _member_gait(member)
-        self.A_actual = case_a_star(case, case_gait(case))
-        self.dt = self.gait.T_burst / case.N_step
-        self.sim = Simulation(case_section(case), case.numerics(), case.rho, self.dt)
-        self.x_le = member.x0 * c0
-        self.z0 = member.z0 * c0
-        if self.swimmer:
-            from ..runs.swimmer import scaling_initial_speed
-
-            self.U = (scaling_initial_speed(case, self.A_actual) if case.u0 == "scaling"
-                      else float(case.u0))
-            self.m = case.mass()
-            self.S_w = case.S_wp * case.chord
-        else:
-            self.U = case.U
-        self.u0 = self.U
-        self.rec = {k: [] for k in ("x_le", "z_le", "U", "theta", "thrust", "drag", "lift",
-                                    "power", "circulation_bound", "circulation_wake")}
-        self.cycles = []
-
-    def drag(self):
-        return drag_law(self.case.rho, self.case.C_D, self.S_w, self.U) if self.swimmer else 0.0
 
 
 def simulate_school(school: SchoolCase, progress=False, reference=False, external="blobs"):
@@ -328,8 +259,8 @@ def _run(school, progress, external="blobs"):
     from .output import school_dataset
 
     c0 = school.bodies[0].case.chord
-    bodies = [_Body(b, c0) for b in school.bodies]
-    bodies += [_Body(b, c0, image_of=k) for k, b in enumerate(_images(school))]
+    bodies = [Body(b, c0) for b in school.bodies]
+    bodies += [Body(b, c0, image_of=k) for k, b in enumerate(_images(school))]
     M = len(school.bodies)
     ss = SchoolSimulation([b.sim for b in bodies], external)
     dt = bodies[0].dt
@@ -367,33 +298,24 @@ def _run(school, progress, external="blobs"):
         times.append(t)
         for b, o, st in zip(bodies[:M], outs, states):
             w = b.sim.wake
-            b.rec["x_le"].append(b.x_le)
-            b.rec["z_le"].append(b.z0 + float(st.motion.h))
-            b.rec["U"].append(b.U)
-            b.rec["theta"].append(float(st.motion.theta))
-            b.rec["thrust"].append(-o.loads.fx)
-            b.rec["drag"].append(b.drag())
-            b.rec["lift"].append(o.loads.fz)
-            b.rec["power"].append(o.loads.power)
-            b.rec["circulation_bound"].append(o.mu_te)
-            b.rec["circulation_wake"].append(w.total_circulation() + w.tip_circulation(o.mu_te))
+            b.rec.append(x_le=b.x_le, z_le=b.z0 + float(st.motion.h), U=b.U,
+                         theta=float(st.motion.theta), thrust=-o.loads.fx, drag=b.drag(),
+                         lift=o.loads.fz, power=o.loads.power, circulation_bound=o.mu_te,
+                         circulation_wake=w.total_circulation() + w.tip_circulation(o.mu_te))
         for k in swimmers:      # loose coupling, as panelsim.runs.swimmer.simulate (seed)
             b = bodies[k]
-            thrust, drag = b.rec["thrust"][-1], b.rec["drag"][-1]
-            U_next = b.U + (thrust - drag) / b.m * dt
-            b.x_le -= 0.5 * (U_next + b.U) * dt
-            if not (math.isfinite(U_next) and math.isfinite(thrust)):
-                raise SolverDivergenceError(f"body {k}: non-finite speed or thrust at t={t:.4f} s")
-            if U_next <= 0.0 or U_next > 100.0 * max(b.u0, b.case.f * b.case.chord):
-                raise SolverDivergenceError(
-                    f"body {k}: swimming speed diverged: U={U_next:.4g} m/s at t={t:.4f} s")
+            thrust, drag = b.rec.last("thrust"), b.rec.last("drag")
+            U_next, b.x_le = forward_step(b.U, b.x_le, thrust, drag, b.m, dt)
+            failure = forward_step_failure(U_next, thrust, b.u0, b.case.f, b.case.chord)
+            if failure:
+                raise SolverDivergenceError(f"body {k}: {failure} at t={t:.4f} s")
             b.U = U_next
         ss.advance_wakes()
         n += 1
         if t + 1e-9 * dt >= next_end:
             tt = np.array(times)
             for b in bodies[:M]:
-                b.cycles.append(_cycle_record(b, tt, next_end - T_cycle, next_end))
+                b.cycles.append(cycle_record(b, tt, next_end - T_cycle, next_end))
             x_first = bodies[0].cycles[-1]["x_le"]
             gaps.append(np.array([(b.cycles[-1]["x_le"] - x_first) / c0 for b in bodies[:M]]))
             for k, b in enumerate(bodies[:M]):
@@ -401,7 +323,7 @@ def _run(school, progress, external="blobs"):
             j = len(gaps)
             next_end += T_cycle
             if swimmers:
-                converged = all(_swimmer_steady(bodies[k]) for k in swimmers) and (
+                converged = all(swimmer_steady(bodies[k]) for k in swimmers) and (
                     j >= 2 and np.all(np.abs(gaps[-1] - gaps[-2]) < school.gap_tolerance))
             else:
                 converged = j >= max_cycles
@@ -418,43 +340,9 @@ def _report(progress, j, k, b, gap):
         progress(j, k, c["U"], c["C_T_net"])
     elif progress:
         what = (f"C_T,net={c['C_T_net']:+.3e}" if b.swimmer else
-                f"C_T={c['thrust'] / _thrust_scale(b):+.4f}")
+                f"C_T={c['thrust'] / thrust_scale(b):+.4f}")
         print(f"cycle {j:4d}  body {k}  U={c['U']:.6f} m/s  {what}  gap={gap:+.4f} c",
               file=sys.stderr, flush=True)
-
-
-def _thrust_scale(b):
-    A = b.A_actual * b.case.chord
-    return b.case.rho * b.case.chord * b.case.f ** 2 * A * A
-
-
-def _cycle_record(b, tt, t0, t1):
-    from ..runs.swimmer import _cycle_means
-
-    rec = {k: np.asarray(v) for k, v in b.rec.items()}
-    rec["time"] = tt
-    rec["TU"] = rec["thrust"] * rec["U"]
-    means = _cycle_means(rec, t0, t1, ("U", "thrust", "drag", "power", "lift", "TU", "x_le"))
-    S_p = b.case.chord
-    means["C_T_net"] = ((means["thrust"] - means["drag"]) / (b.case.rho * S_p * means["U"] ** 2)
-                        if b.swimmer else np.nan)
-    return means
-
-
-def _swimmer_steady(b):
-    c = b.case
-    j = len(b.cycles)
-    recent = [abs(x["C_T_net"]) < c.tolerance for x in b.cycles[-c.steady_cycles:]]
-    return j >= max(c.min_cycles, c.steady_cycles) and all(recent)
-
-
-def body_coefficients(b, window):
-    """Cycle-mean coefficients of one body over the cycles ``window`` (list of records)."""
-    last = {k: float(np.mean([c[k] for c in window])) for k in window[0]}
-    A = b.A_actual * b.case.chord
-    coef = coefficients(b.case.rho, b.case.chord, b.case.f, A, last["U"], last["thrust"],
-                        last["power"], last["TU"], b.m if b.swimmer else None)
-    return last, coef
 
 
 def _add_reference(ds, school):

@@ -34,7 +34,8 @@ from collections.abc import Mapping
 
 from ..motion.case_gait import gait_id_suffix
 from ..errors import ParameterError
-from ..params import GAIT_FIELDS, SwimmerCase
+from ..params import GAIT_FIELDS
+from ..runs.cases import SwimmerCase
 
 __all__ = [
     "ConfigError", "CaseFileError", "SWEEP_KEYS", "GAIT_KEYS", "NUMERICS_KEYS", "CASE_ID_PATTERN",

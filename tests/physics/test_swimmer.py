@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import panelsim
-from panelsim.flow.forces import drag_law
+from panelsim.dynamics.forward import drag_law
 
 pytestmark = pytest.mark.physics
 

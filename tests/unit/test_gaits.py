@@ -15,12 +15,11 @@ from panelsim.motion.gaits import (
     Pitch,
     TabulatedGait,
     a_star_of_gait,
-    build_gait,
-    nominal_a_star,
     check_derivatives,
     theta0_for_a_star,
     trailing_edge_z,
 )
+from panelsim.motion.case_gait import build_gait, nominal_a_star
 from panelsim.motion.kinematics import PitchKinematics
 
 FIELDS = ("h", "h_dot", "h_ddot", "theta", "theta_dot", "theta_ddot")

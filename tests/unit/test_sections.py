@@ -1,6 +1,7 @@
 """NACA 4-digit sections (panelsim.body.sections) and the section-name parser; steady verification of
 the panel method on NACA 0012 (lift against an independent high-resolution reference) and NACA 2412
 (zero-lift angle against thin-airfoil theory).  Tolerances are defended next to each check."""
+from functools import partial
 import math
 
 import numpy as np
@@ -8,7 +9,6 @@ import pytest
 from scipy import integrate
 
 from panelsim.errors import ParameterError
-from panelsim.body.geometry import make_section as geometry_make_section
 from panelsim.body.geometry import points_inside, teardrop, vandevooren
 from panelsim.runs.prescribed import steady_solve
 from panelsim.body.sections import (
@@ -71,11 +71,11 @@ def test_section_names_and_errors():
     c = 0.07
     # existing names give exactly the existing sections
     for name, ref in (("teardrop", teardrop(40, c, 0.1)), ("vandevooren", vandevooren(40, chord=c))):
-        for make in (make_section, geometry_make_section):
+        for make in (make_section, partial(make_section, param="airfoil")):
             s = make(name, 40, c)
             np.testing.assert_array_equal(s.x, ref.x)
             np.testing.assert_array_equal(s.cz, ref.cz)
-    np.testing.assert_array_equal(geometry_make_section("naca2412", 40, c).z,
+    np.testing.assert_array_equal(make_section("naca2412", 40, c, param="airfoil").z,
                                   naca4(40, "naca2412", c).z)
     assert check_section_name(" NACA2412 ") == "naca2412"
     for bad in ("naca12", "naca00000", "naca2012", "naca0412", "naca0000", "naca0051",
@@ -84,7 +84,7 @@ def test_section_names_and_errors():
             make_section(bad, 40, c)
         assert "allowed" in str(e.value) and "\n" not in str(e.value)
         with pytest.raises(ParameterError, match="airfoil="):
-            geometry_make_section(bad, 40, c)
+            make_section(bad, 40, c, param="airfoil")
     with pytest.raises(ParameterError, match="N="):
         naca4(41, "naca0012")
 
