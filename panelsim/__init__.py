@@ -1,37 +1,50 @@
-"""panelsim: unsteady 2-D boundary-element method for self-propelled pitching swimmers."""
-from ._version import __version__
+"""panelsim: unsteady 2-D boundary-element method for self-propelled pitching swimmers.
 
+The public names below load their subpackage on first use (PEP 562), so that ``import panelsim``
+and a job that needs one part of the code do not pay for the rest (xarray, SciPy, Numba's
+kernels of the school...). Layout and layering: docs/method.md, "Layout".
+"""
 from pathlib import Path as _Path
 
+from ._version import __version__
+from .errors import NotConvergedError, ParameterError, SolverDivergenceError
 from .numba_cache import drop_stale_caches as _drop_stale_caches
 
 # before any kernel is loaded from Numba's cache (panelsim.numba_cache: a cache is checked
 # against its own file only, not against the callees it compiled in)
 _drop_stale_caches(_Path(__file__).resolve().parent)
 
-import sys as _sys
-
-from . import io  # noqa: F401  (panelsim.io.write_dataset etc.)
-from .flow import kernels
-
-# ``import panelsim.kernels`` and ``from panelsim.kernels import ...`` keep working (the kernels
-# live in panelsim.flow.kernels)
-_sys.modules[__name__ + ".kernels"] = kernels
-from .errors import NotConvergedError, ParameterError, SolverDivergenceError
-from .params import Numerics
-from .runs.cases import PrescribedCase, SwimmerCase
+#: public name -> the module that defines it
+_LAZY = {
+    "Numerics": "params",
+    "PrescribedCase": "runs.cases", "SwimmerCase": "runs.cases",
+    "simulate_prescribed": "runs.prescribed", "steady_solve": "runs.prescribed",
+    "simulate": "runs.swimmer",
+    "SchoolCase": "school.simulate", "SchoolMember": "school.simulate",
+    "simulate_school": "school.simulate",
+}
 
 __all__ = [
     "__version__", "ParameterError", "SolverDivergenceError", "NotConvergedError",
     "Numerics", "PrescribedCase", "SwimmerCase",
+    "simulate_prescribed", "steady_solve", "simulate",
+    "SchoolCase", "SchoolMember", "simulate_school",
 ]
 
-from .runs.prescribed import simulate_prescribed, steady_solve  # noqa: E402
 
-__all__ += ["simulate_prescribed", "steady_solve"]
-from .runs.swimmer import simulate  # noqa: E402
+def __getattr__(name):
+    import importlib
 
-__all__ += ["simulate"]
-from .school.simulate import SchoolCase, SchoolMember, simulate_school  # noqa: E402
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value        # later look-ups skip this function
+        return value
+    if name in ("io", "kernels", "theory", "school", "plotting"):
+        # subpackages and modules users reach as attributes (panelsim.io.write_dataset, ...)
+        target = {"plotting": "post.plotting"}.get(name, name)
+        return importlib.import_module(f".{target}", __name__)
+    raise AttributeError(f"module 'panelsim' has no attribute {name!r}")
 
-__all__ += ["SchoolCase", "SchoolMember", "simulate_school"]
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__) | {"io", "kernels", "theory", "school"})

@@ -25,7 +25,7 @@ LAYERS = (
     ("school",),
     ("study",),
     ("post",),
-    ("cli",),
+    ("cli", "kernels"),        # kernels: the old name of panelsim.flow.kernels
     ("__main__", ""),          # "" is panelsim/__init__.py, the public API
 )
 RANK = {part: rank for rank, parts in enumerate(LAYERS) for part in parts}
