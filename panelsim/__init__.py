@@ -8,11 +8,11 @@ except PackageNotFoundError:  # running from a source tree that is not installed
 
 from pathlib import Path as _Path
 
-from .numba_cache import drop_stale_caches as _drop_stale_caches
+from .numba_cache import install as _install_numba_cache
 
-# before any kernel is loaded from Numba's cache (panelsim.numba_cache: a cache is checked
-# against its own file only, not against the callees it compiled in)
-_drop_stale_caches(_Path(__file__).resolve().parent)
+# before any kernel is decorated: Numba's cache folders of panelsim's kernels are named by a
+# digest of the sources read now (panelsim.numba_cache), so a cache of other sources is never found
+_install_numba_cache(_Path(__file__).resolve().parent)
 
 from . import io  # noqa: F401  (panelsim.io.write_dataset etc.)
 from .errors import NotConvergedError, ParameterError, SolverDivergenceError
