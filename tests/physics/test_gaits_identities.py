@@ -23,18 +23,24 @@ MAIN_SWIMMER = {"U_mean": 0.10944262885956044, "CoT": 0.03290453616169862,
                 "C_T": 1.0408970799609585, "C_P": 3.7029594630949467, "eta": 0.2800245379032712}
 MAIN_PRESCRIBED = {"C_T": 2.114443673679717, "C_P": 8.654645796446221,
                    "eta": 0.24431313810068944, "lift_mean": 0.031503223772315646}
+# The stored numbers hold to the last bits only with the Numba caches they were made with. Measured
+# (2ffb9a3 and after, 2 cores): a cold compile (empty NUMBA_CACHE_DIR), the warm load of it, 1 and
+# 2 threads, and callers compiled against cached callees all give one set of numbers, which is off
+# the stored one by at most 3.9e-13 relative (lift_mean; CoT 1.4e-13, C_T 2.8e-13, U_mean 2.6e-14).
+# 100x that spread; a real change of the physics moves these numbers by far more than 1e-9.
+STORED_REL = 4e-11
 
 
 def test_seed_gait_through_the_new_fields_is_unchanged():
     """h0 = 0, pivot at the LE, theta0 from A*: today's numbers.  Against main's stored numbers
-    to 1e-13 (bit for bit on the machine that stored them; the margin is for another CPU's
-    last bit), and bit for bit against the seed's own loop (PitchKinematics, teardrop, the
-    old four-argument solve) in this process."""
+    to STORED_REL (the spread measured between cache states, above), and bit for bit against
+    the seed's own loop (PitchKinematics, teardrop, the old four-argument solve) in this
+    process."""
     ds = panelsim.simulate(panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=0.5, N=40, N_step=40,
                                                 max_cycles=4, min_cycles=1,
                                                 wake_method="direct", **SEED_FIELDS))
     for k, v in MAIN_SWIMMER.items():
-        assert ds[k].item() == pytest.approx(v, rel=1e-13, abs=0), k
+        assert ds[k].item() == pytest.approx(v, rel=STORED_REL, abs=0), k
     assert ds.A_star_actual.item() == 0.7
     case = panelsim.PrescribedCase(A_star=0.5, k=1, N=40, N_step=40, n_cycles=2, **SEED_FIELDS)
     assert case == panelsim.PrescribedCase(A_star=0.5, k=1, N=40, N_step=40, n_cycles=2)
@@ -43,7 +49,7 @@ def test_seed_gait_through_the_new_fields_is_unchanged():
     assert "heave" not in case.as_dict()        # seed identity (case_json) as before
     dp = panelsim.simulate_prescribed(case)
     for k, v in MAIN_PRESCRIBED.items():
-        assert dp[k].item() == pytest.approx(v, rel=1e-13, abs=0), k
+        assert dp[k].item() == pytest.approx(v, rel=STORED_REL, abs=0), k
     # the seed's loop, written out as before the gaits existed
     kin = PitchKinematics(case.A_star, case.f, case.DC, case.envelope_m)
     dt = kin.T_burst / case.N_step
