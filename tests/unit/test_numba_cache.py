@@ -5,7 +5,7 @@ never loaded (issue 20 §1).
 The end-to-end tests copy the package to a temporary folder, run a kernel there in a fresh
 process, edit a callee that lives in another module than its caller (Numba checks a cache
 against the caller's own file only), and run again with the same cache folder: the result must
-be the fresh compile's. The kernel is school_kernels.shed_panel_rates, which calls
+be the fresh compile's. The kernel is school.kernels.shed_panel_rates, which calls
 kernels.doublet_panel_potential: the cheapest cross-module pair (a few s to compile)."""
 import json
 import os
@@ -21,7 +21,8 @@ import pytest
 from numba.core import caching
 
 import panelsim
-from panelsim import kernels, numba_cache
+from panelsim.flow import kernels
+from panelsim import numba_cache
 from panelsim.numba_cache import FOLDER_PREFIX, PRUNE_AGE_S, SourceSnapshot, prune_old_folders
 
 PACKAGE = Path(panelsim.__file__).resolve().parent
@@ -39,7 +40,7 @@ if os.environ.get("TEST_READ_ONLY_AS_ROOT"):
     caching.InTreeCacheLocator.ensure_cache_path = _read_only
 import numpy as np
 import panelsim
-from panelsim import school_kernels
+from panelsim.school import kernels as school_kernels
 if os.environ.get("TEST_WAIT_BEFORE_COMPILE"):
     print("imported", flush=True)
     sys.stdin.readline()
@@ -62,7 +63,7 @@ def _copy_package(root: Path) -> Path:
 
 
 def _edit_callee(pkg: Path):
-    path = pkg / "kernels.py"
+    path = pkg / "flow" / "kernels.py"
     source = path.read_text()
     assert source.count(CALLEE) == 1
     path.write_text(source.replace(CALLEE, EDITED))
@@ -100,7 +101,7 @@ def test_numba_cache_dir_never_serves_a_cache_of_other_sources(tmp_path):
     _assert_edited_is_fresh(unedited, edited, fresh)
     # nothing was written into the package folder, and the two sources have two folders
     assert not list(pkg.rglob("*.nbi"))
-    assert len({p.parent for p in cache.rglob("school_kernels.shed_panel_rates*.nbi")}) == 2
+    assert len({p.parent for p in cache.rglob("kernels.shed_panel_rates*.nbi")}) == 2
 
 
 def test_read_only_package_uses_the_user_wide_folder_keyed_by_the_sources(tmp_path):
@@ -124,7 +125,7 @@ def test_read_only_package_uses_the_user_wide_folder_keyed_by_the_sources(tmp_pa
         read_only(False)
     _assert_edited_is_fresh(unedited, edited, fresh)
     assert not list(pkg.rglob("*.nbi"))
-    assert len({p.parent for p in (tmp_path / "xdg").rglob("school_kernels.*.nbi")}) == 2
+    assert len({p.parent for p in (tmp_path / "xdg").rglob("kernels.shed_panel_rates*.nbi")}) == 2
 
 
 def test_a_process_that_imported_before_the_edit_never_poisons_later_ones(tmp_path):
