@@ -72,14 +72,20 @@ class Simulation:
         self.last: StepOutput | None = None
         self.pushed_out = 0        # wake nodes moved out of the body (diagnostic)
 
-    def solve(self, x_le, theta, theta_dot, U, h=0.0, h_dot=0.0, pivot=0.0) -> StepOutput:
+    def solve(self, x_le, theta, theta_dot, U, h=0.0, h_dot=0.0, pivot=0.0, *, commit=True,
+              push_out=True) -> StepOutput:
         """Solve the flow at one instant: the frame at x_le moving at -U along x, the body
         heaving to h (m, rate h_dot) and pitched by theta (rate theta_dot) about the pivot at
         x_p = pivot * chord (docs/method.md §6; the defaults are the seed's LE pitch, bit for
-        bit)."""
+        bit).
+
+        ``commit=False`` is a trial of the step (the strong coupling of panelsim.dynamics): the
+        solution is returned but not kept for d mu/dt nor for the rollup (:meth:`accept` keeps
+        it); ``push_out=False`` leaves wake nodes inside the body where they are (a step's later
+        trials: the first one pushed them out)."""
         body, dt = self.body, self.dt
         pose = BodyPose.place(body, x_le, h, theta, theta_dot, -U, 0.0, pivot, h_dot)
-        if self.numerics.rollup and self.wake.n:
+        if push_out and self.numerics.rollup and self.wake.n:
             self.pushed_out += push_out_of_body(self.wake, pose.x, pose.z, self.wake.n_frozen)
         sigma = pose.source_strengths()
         tip_x, tip_z = trailing_edge_wake_panel(pose, self.numerics.te_panel_factor * abs(U) * dt)
@@ -93,11 +99,16 @@ class Simulation:
                                       dt, len(h))
         p = body_pressure(self.rho, dmu_dt, pose.vx, pose.vz, ubx, ubz)
         loads = pressure_loads(p, body.section.length, pose.nx, pose.nz, pose.vpx, pose.vpz)
-        self.mu_history = (h + [mu])[-2:]
-        self.last = StepOutput(loads=loads, mu=mu, mu_te=mu_te, pose=pose, sigma=sigma,
-                               tip_x=tip_x, tip_z=tip_z, pressure=p,
-                               moment=pitching_moment(pose, p, body.section.length))
-        return self.last
+        out = StepOutput(loads=loads, mu=mu, mu_te=mu_te, pose=pose, sigma=sigma, tip_x=tip_x,
+                         tip_z=tip_z, pressure=p, moment=pitching_moment(pose, p, body.section.length))
+        if commit:
+            self.accept(out)
+        return out
+
+    def accept(self, out: StepOutput):
+        """Keep ``out`` as the step's solution: for d mu/dt of the next steps and the rollup."""
+        self.mu_history = (self.mu_history + [out.mu])[-2:]
+        self.last = out
 
     def solve_motion(self, x_frame, motion, U, pivot=0.0) -> StepOutput:
         """:meth:`solve` for a :class:`panelsim.motion.gaits.Motion` (scalars) of the gait."""
