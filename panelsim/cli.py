@@ -194,7 +194,9 @@ def _add_animate(sub):
     p = sub.add_parser("animate", help="GIF of a snapshot run's wake over one cycle")
     p.add_argument("case", help="per-case netCDF file with wake snapshots (run --snapshots N)")
     p.add_argument("-o", "--output", required=True, help="GIF file to write")
-    p.add_argument("--fps", type=float, default=8.0, help="frames per second (default 8)")
+    p.add_argument("--fps", type=float, default=8.0,
+                   help=f"frames per second; allowed {describe('fps')} (a GIF stores delays in "
+                        "whole 1/100 s; viewers clamp delays under 20 ms) (default 8)")
     p.add_argument("--frames", type=int, default=None,
                    help="frames, evenly spaced over the snapshots (default: every snapshot)")
 

@@ -15,6 +15,9 @@ Output paths (:func:`check_output_path`, used by the CLI before any simulation s
   can be created; otherwise it is refused. Chains of links are followed to the final target.
 * A new file gets the mode the umask gives (0644 under umask 022), as ``open()`` would; an
   overwritten file keeps its mode.
+
+Every output file (netCDF here, the GIFs of ``panelsim animate``) is written by
+:func:`atomic_write`, which applies these rules.
 """
 from __future__ import annotations
 
@@ -303,11 +306,15 @@ def _new_file_mode():
     return 0o666 & ~umask
 
 
-def write_dataset(ds: xr.Dataset, path):
-    """Write netCDF atomically: a temporary file in the target's folder, then os.replace.
+def atomic_write(path, write_fn, suffix="") -> str:
+    """Write the output ``path`` atomically: ``write_fn(tmp)`` writes a temporary file in the
+    target's folder, which then replaces the target (os.replace). Every output goes through here
+    (netCDF by :func:`write_dataset`, the GIFs of ``panelsim animate``).
 
     The path is checked with :func:`check_output_path` (symlinks written through, non-regular
-    files refused). A new file gets the umask's mode, an overwritten one keeps its mode.
+    files refused). A new file gets the umask's mode, an overwritten one keeps its mode. On any
+    failure the target is untouched and no temporary file is left. Returns the file written
+    (a link's final target).
     """
     target = check_output_path(path)
     folder = os.path.dirname(target)
@@ -316,11 +323,11 @@ def write_dataset(ds: xr.Dataset, path):
         mode = stat.S_IMODE(os.stat(target).st_mode)
     except FileNotFoundError:
         mode = _new_file_mode()
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".nc", dir=folder)
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=suffix, dir=folder)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp)
-        os.chmod(tmp, mode)
+        write_fn(tmp)
+        os.chmod(tmp, mode)          # mkstemp makes 0600: give the mode open() would have given
         if os.path.lexists(target) and not os.path.isfile(target):  # appeared since the check
             _refuse(path, "exists and is not a regular file")
         os.replace(tmp, target)
@@ -328,6 +335,13 @@ def write_dataset(ds: xr.Dataset, path):
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+    return target
+
+
+def write_dataset(ds: xr.Dataset, path):
+    """Write netCDF atomically (:func:`atomic_write`: symlinks written through, non-regular
+    files refused, a new file with the umask's mode, an overwritten one keeping its mode)."""
+    atomic_write(path, ds.to_netcdf, suffix=".nc")
 
 
 def read_dataset(path) -> xr.Dataset:

@@ -67,6 +67,9 @@ RANGES = {
     "phase_deg": (-360.0, 360.0, True, True, "phase by which the pitch leads the heave, degrees"),
     "pivot": (-0.5, 1.5, True, True, "pitch axis x_p / chord from the leading edge"),
     "envelope_power": (1, 2, True, True, "power of the burst envelope (1: the seed's)"),
+    # panelsim animate: a GIF stores frame delays in whole 1/100 s (1..65535), and browsers and
+    # many viewers play delays under 2/100 s at 10 fps; so from a 100 s frame to a 20 ms one
+    "fps": (0.01, 50.0, True, True, "GIF frames per second"),
 }
 
 #: ranges of the optional reals (None allowed: "not given"), same layout as RANGES

@@ -5,27 +5,58 @@ Each frame is one stored wake snapshot: the wake vorticity on a grid fixed to th
 body, and a small panel of the swimming speed U over the snapshot cycle with a marker at the
 frame's time. Snapshots are stored by ``panelsim run ... --snapshots N`` (N evenly spaced
 fractions of the cycle after steady state) or ``panelsim.simulate(case,
-snapshot_cycle_fractions=...)``. The GIF is written with matplotlib's Pillow writer to a temporary
-file in the output's folder, then moved into place (docs/method.md §2.13).
+snapshot_cycle_fractions=...)``. The GIF is written with matplotlib's Pillow writer through
+:func:`panelsim.io.atomic_write`, the helper of every output: a temporary file in the target's
+folder moved into place, a new file with the umask's mode, an overwritten one keeping its mode,
+symlinks written through (docs/method.md §2.13).
+
+A GIF stores each frame's delay in whole 1/100 s (at least 1, at most 65535), and browsers and
+many viewers play delays under 2/100 s at 10 frames per second; ``fps`` is therefore limited to
+``panelsim.params.RANGES['fps']``, [0.01, 50] (a 100 s frame to a 20 ms one).
 """
 from __future__ import annotations
 
 import os
-import tempfile
 
 import matplotlib
 import numpy as np
 from matplotlib import animation
 from matplotlib.figure import Figure
 
+from .. import io
 from ..errors import ParameterError
 from ..flowfield import case_config, cycle_period, snapshot_fractions, vorticity_field
+from ..params import check_range, describe_range
 from .flowfields import VORTICITY_CMAP, _robust_max
 from .style import RC, dc_color
 
-__all__ = ["has_snapshots", "frame_indices", "animate_wake", "animate_file"]
+__all__ = ["has_snapshots", "frame_indices", "animate_wake", "animate_file", "check_fps"]
 
 _SNAPSHOT_HINT = "a case file with wake snapshots (panelsim run ... --snapshots N)"
+
+#: what a case file must hold to be animated (variables, then global attributes)
+REQUIRED_VARIABLES = ("snapshot_time", "snapshot_x_le", "snapshot_theta", "wake_z", "wake_gamma",
+                      "U_mean", "time", "U")
+REQUIRED_ATTRIBUTES = ("case_json",)
+
+
+def check_fps(fps):
+    """``fps`` as a float; ParameterError unless it is a real in params.RANGES['fps']."""
+    try:
+        return check_range("fps", fps)
+    except ParameterError:
+        raise ParameterError("fps", fps, f"{describe_range('fps')} frames per second (a GIF "
+                             "stores frame delays in whole 1/100 s, and viewers clamp delays "
+                             "under 20 ms)") from None
+
+
+def _check_contents(ds, name):
+    """ParameterError naming the case file ``name`` and what it lacks to be animated."""
+    missing = [v for v in REQUIRED_VARIABLES if v not in ds.variables]
+    missing += [f"attribute {a}" for a in REQUIRED_ATTRIBUTES if a not in ds.attrs]
+    if missing:
+        raise ParameterError("case file", name, f"{_SNAPSHOT_HINT}; missing: "
+                             + ", ".join(missing))
 
 
 def has_snapshots(ds):
@@ -71,7 +102,7 @@ def animate_wake(ds, path, fps=8.0, frames=None, window=(-1, 12, -2.5, 2.5), spa
     path : str or path-like
         Output, ``.gif``; written atomically.
     fps : float
-        Frames per second (> 0).
+        Frames per second, in params.RANGES['fps'] = [0.01, 50] (what a GIF plays).
     frames : int, optional
         Number of frames, evenly spaced over the distinct snapshots; default every snapshot.
     window : (x_min, x_max, z_min, z_max)
@@ -91,10 +122,12 @@ def animate_wake(ds, path, fps=8.0, frames=None, window=(-1, 12, -2.5, 2.5), spa
     path = os.fspath(path)
     if not path.lower().endswith(".gif"):
         raise ParameterError("output", path, "a .gif file")
-    if not (np.isfinite(fps) and fps > 0):
-        raise ParameterError("fps", fps, "(0, inf) frames per second")
+    fps = check_fps(fps)
+    io.check_output_path(path)                 # before the fields are computed
+    name = ds.attrs.get("source", "dataset")
     if not has_snapshots(ds):
-        raise ParameterError("case file", ds.attrs.get("source", "dataset"), _SNAPSHOT_HINT)
+        raise ParameterError("case file", name, _SNAPSHOT_HINT)
+    _check_contents(ds, name)
     idx = frame_indices(ds, frames)
     fields = [vorticity_field(ds, int(i), window, spacing) for i in idx]
     case = case_config(ds)
@@ -103,21 +136,15 @@ def animate_wake(ds, path, fps=8.0, frames=None, window=(-1, 12, -2.5, 2.5), spa
     fr = snapshot_fractions(ds)
     with matplotlib.rc_context(RC):
         fig, draw = _frame_figure(fields, case, xs, Us, float(ds.U_mean), size, dpi)
-        folder = os.path.dirname(os.path.abspath(path))
-        os.makedirs(folder, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".gif", dir=folder)
-        os.close(fd)
-        try:
-            writer = animation.PillowWriter(fps=fps, metadata={"Software": "panelsim"})
+        writer = animation.PillowWriter(fps=fps, metadata={"Software": "panelsim"})
+
+        def write_gif(tmp):
             with writer.saving(fig, tmp, dpi):
                 for fld, i in zip(fields, idx):
                     draw(fld, float(fr[i]), float(U_snap[i]))
                     writer.grab_frame()
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.remove(tmp)
-            raise
+
+        io.atomic_write(path, write_gif, suffix=".gif")
     return {"path": path, "n_frames": int(idx.size), "size": tuple(int(s) for s in size)}
 
 
@@ -177,4 +204,5 @@ def animate_file(case_path, output, fps=8.0, frames=None, **kw):
         raise ParameterError("case file", case_path, "a readable netCDF case file") from exc
     if not has_snapshots(ds):
         raise ParameterError("case file", case_path, _SNAPSHOT_HINT)
+    _check_contents(ds, case_path)
     return animate_wake(ds, output, fps=fps, frames=frames, **kw)

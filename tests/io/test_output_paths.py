@@ -159,3 +159,93 @@ def test_write_is_atomic_on_failure(tmp_path):
     with pytest.raises(RuntimeError):
         io.write_dataset(Bad({"a": ((), np.float64(1))}), out)
     assert out.read_bytes() == b"previous" and sorted(os.listdir(tmp_path)) == ["x.nc"]
+
+
+# ---- panelsim animate: GIFs follow the same rules (one helper, io.atomic_write) ------------------
+@pytest.fixture(scope="module")
+def snapshot_case(tmp_path_factory):
+    """A tiny snapshot run (N = N_step = 24, one cycle, two snapshots; not converged: only the
+    file layout matters here), with the plain numerics given explicitly."""
+    path = tmp_path_factory.mktemp("anim") / "case.nc"
+    assert main(["run", "--Li", "0.4", "--A-star", "0.7", "--DC", "0.5", "--f", "1", "--N", "24",
+                 "--N-step", "24", "--max-cycles", "1", "--min-cycles", "1", "--steady-cycles",
+                 "1", "--u0", "0.1", "--acceleration", "none", "--merge-spacing", "0",
+                 "--near-cutoff", "12", "--snapshots", "2", "-o", str(path)]) == 0
+    return path
+
+
+def _animate(case, out, *extra):
+    return main(["animate", str(case), "-o", str(out), "--frames", "1", *extra])
+
+
+@pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o002, 0o664)])
+def test_gif_mode_follows_the_umask(snapshot_case, tmp_path, umask, mode):
+    old = os.umask(umask)
+    try:
+        assert _animate(snapshot_case, tmp_path / "w.gif") == 0
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(os.stat(tmp_path / "w.gif").st_mode) == mode
+    assert sorted(os.listdir(tmp_path)) == ["w.gif"]                  # no temporary left
+
+
+def test_overwritten_gif_keeps_its_mode(snapshot_case, tmp_path):
+    out = tmp_path / "w.gif"
+    out.write_bytes(b"old")
+    os.chmod(out, 0o644)
+    old = os.umask(0o077)
+    try:
+        assert _animate(snapshot_case, out) == 0
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(os.stat(out).st_mode) == 0o644 and out.read_bytes()[:3] == b"GIF"
+
+
+def test_gif_symlink_is_written_through(snapshot_case, tmp_path):
+    data = tmp_path / "data"
+    data.mkdir()
+    target = data / "wake.gif"
+    target.write_bytes(b"old")
+    os.chmod(target, 0o640)
+    link = tmp_path / "link.gif"
+    link.symlink_to(target)
+    assert _animate(snapshot_case, link) == 0
+    assert link.is_symlink() and os.readlink(link) == str(target)     # the link stays a link
+    assert target.read_bytes()[:3] == b"GIF"                          # ... the target is new
+    assert stat.S_IMODE(os.stat(target).st_mode) == 0o640
+    assert sorted(p.name for p in data.iterdir()) == ["wake.gif"]
+
+
+@pytest.mark.parametrize("fps", ["1e-300", "1000", "51", "0", "-1", "nan", "inf", "0.001"])
+def test_gif_fps_outside_what_a_gif_stores_exits_2(snapshot_case, tmp_path, capsys, fps):
+    out = tmp_path / "w.gif"
+    assert _animate(snapshot_case, out, "--fps", fps) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "fps=" in err[0] and "[0.01, 50]" in err[0] and "1/100 s" in err[0]
+    assert not out.exists()
+
+
+def test_gif_fps_limits_are_what_the_gif_stores(snapshot_case, tmp_path):
+    from PIL import Image
+
+    for fps, delay_ms in (("50", 20), ("0.01", 100000)):
+        out = tmp_path / f"w{fps}.gif"
+        assert _animate(snapshot_case, out, "--fps", fps) == 0
+        with Image.open(out) as im:
+            assert im.info["duration"] == delay_ms
+
+
+@pytest.mark.parametrize("missing", ["snapshot_time", "U_mean", "case_json"])
+def test_animate_names_what_the_case_file_lacks(snapshot_case, tmp_path, capsys, missing):
+    ds = xr.load_dataset(snapshot_case)
+    if missing == "case_json":
+        del ds.attrs["case_json"]
+    else:
+        ds = ds.drop_vars(missing)
+    case = tmp_path / "lacking.nc"
+    ds.to_netcdf(case)
+    out = tmp_path / "w.gif"
+    assert _animate(case, out) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and missing in err[0] and str(case) in err[0], err
+    assert not out.exists()
