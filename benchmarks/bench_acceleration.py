@@ -27,7 +27,8 @@ def run(params, N, acceleration, tolerance=1e-4, max_cycles=400):
     Li, A, DC, f = params
     case = panelsim.SwimmerCase(Li=Li, A_star=A, DC=DC, f=f, N=N, N_step=N, u0="scaling",
                                 freeze_distance=15.0, tolerance=tolerance, steady_cycles=2,
-                                min_cycles=3, max_cycles=max_cycles, acceleration=acceleration)
+                                min_cycles=3, max_cycles=max_cycles, acceleration=acceleration,
+                                merge_spacing=0.0, tree_near_cutoff=12.0)   # no merging
     t0 = time.perf_counter()
     ds = panelsim.simulate(case)
     wall = time.perf_counter() - t0

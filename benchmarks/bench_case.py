@@ -92,8 +92,10 @@ def main():
     rate = {"plain": [], "new": []}
     total = {"plain": 0, "new": 0}
     for Li, A, DC, f in cases:
+        # the plain path explicitly (the package's defaults are now the study's numerics)
         kw = dict(Li=Li, A_star=A, DC=DC, f=f, N=args.N, N_step=args.N_step, u0=u0,
-                  wake_method=args.wake_method, freeze_distance=args.freeze)
+                  wake_method=args.wake_method, freeze_distance=args.freeze,
+                  acceleration="none", merge_spacing=0.0, tree_near_cutoff=12.0)
         if args.fixed_cycles:
             kw.update(tolerance=1e-300, max_cycles=args.fixed_cycles)
         cols, res = [], {}

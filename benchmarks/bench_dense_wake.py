@@ -63,7 +63,8 @@ def main():
         case = panelsim.SwimmerCase(Li=Li, A_star=A, DC=DC, f=1.0, N=args.N, N_step=args.N,
                                     u0="scaling", freeze_distance=15.0, tolerance=1e-300,
                                     max_cycles=args.cycles, wake_method=args.method,
-                                    merge_spacing=spacing)
+                                    merge_spacing=spacing, acceleration="none",
+                                    tree_near_cutoff=12.0)   # plain unless the variant says
 
         def model(num, chord):
             if cut is not None:

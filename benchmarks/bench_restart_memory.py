@@ -56,7 +56,8 @@ def main():
         try:
             case = panelsim.SwimmerCase(Li=Li, A_star=A, DC=DC, f=f, N=args.N, N_step=args.N,
                                         u0="scaling", freeze_distance=15.0, tolerance=1e-12,
-                                        max_cycles=2 + args.after, acceleration="newton")
+                                        max_cycles=2 + args.after, acceleration="newton",
+                                        merge_spacing=0.0, tree_near_cutoff=12.0)
             ds = panelsim.simulate(case)
         finally:
             sw.speed_policy = orig

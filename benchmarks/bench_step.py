@@ -47,7 +47,8 @@ class Swimmer:
         self.dt = self.kin.T_burst / case.N_step
         section = teardrop(case.N, case.chord, case.thickness, case.collocation_inset)
         num = Numerics(N=case.N, N_step=case.N_step, wake_method=wake_method,
-                       freeze_distance=freeze_distance)
+                       freeze_distance=freeze_distance, merge_spacing=0.0,
+                       tree_near_cutoff=12.0)   # the plain path (not the study's defaults)
         self.sim = Simulation(section, num, case.rho, self.dt)
         self.m = case.mass()
         self.S_w = case.S_wp * case.chord

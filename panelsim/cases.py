@@ -34,7 +34,7 @@ from collections.abc import Mapping
 
 from .case_gait import gait_id_suffix
 from .errors import ParameterError
-from .params import GAIT_FIELDS, SwimmerCase
+from .params import GAIT_FIELDS, LATER_FIELDS, SwimmerCase
 
 __all__ = [
     "ConfigError", "CaseFileError", "SWEEP_KEYS", "GAIT_KEYS", "NUMERICS_KEYS", "CASE_ID_PATTERN",
@@ -233,14 +233,16 @@ def case_hash(case: SwimmerCase | Mapping) -> str:
 
 def _differences(expected: Mapping, found: Mapping) -> list[str]:
     """Keys whose values differ. A key missing from ``found`` counts only if the expected value
-    is not the field's default (files written before a field existed ran at its default)."""
+    is not what its absence means: for a later field (params.LATER_FIELDS) the value a case_json
+    omits, which is the plain path and not today's default for the numerics; otherwise the
+    field's default (files written before a field existed ran at it)."""
     out = []
     for k, v in expected.items():
         if k in found:
             if found[k] != v and not (isinstance(v, float) and isinstance(found[k], (int, float))
                                       and math.isclose(found[k], v, rel_tol=1e-12, abs_tol=0.0)):
                 out.append(f"{k}={found[k]!r} (expected {v!r})")
-        elif k not in _FIELDS or _FIELDS[k].default != v:
+        elif k not in _FIELDS or LATER_FIELDS.get(k, _FIELDS[k].default) != v:
             out.append(f"{k} missing (expected {v!r})")
     return out
 

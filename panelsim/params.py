@@ -98,6 +98,19 @@ CASE_NUMERICS = ("N", "N_step", "delta", "te_panel_factor", "collocation_inset",
                  "wake_method", "freeze_distance", "merge_spacing", "tree_near_cutoff")
 
 
+#: The study's numerics (config.yaml), the defaults of SwimmerCase (also of a school's swimmers)
+#: and of ``panelsim run``: a Garrick-based starting speed, Newton speed restarts, merged dense
+#: wakes and the exact wake kernel within 6 delta (docs/method.md §2.7, §2.8, §2.10). The plain
+#: path stays available by explicit values (PLAIN_NUMERICS).
+STUDY_NUMERICS = {"u0": "scaling", "acceleration": "newton", "merge_spacing": 1.0,
+                  "tree_near_cutoff": 6.0}
+#: The plain path: the seed's start and the numerics before the accelerations existed. A case
+#: file's case_json omits a later field at this value (LATER_FIELDS); PrescribedCase (the towed
+#: foil, the exact reference, wake_method "direct") keeps it as its defaults.
+PLAIN_NUMERICS = {"u0": 0.1, "acceleration": "none", "merge_spacing": 0.0,
+                  "tree_near_cutoff": 12.0}
+
+
 def describe_range(name):
     """The allowed values of ``name``, e.g. ``(0, 1]`` or ``even integers in [8, 4000]``."""
     lo, hi, lo_inc, hi_inc, _ = RANGES[name] if name in RANGES else OPTIONAL_RANGES[name]
@@ -243,14 +256,15 @@ class Numerics:
     freeze_distance: float = field(default=15.0, metadata={
         "help": "far wake frozen beyond this many chords from the TE (fast method)",
         "flag": "--freeze-distance"})
-    # opt-in (docs/method.md §2.10): same-sign runs of free nodes shorter than this many delta,
-    # older than 1 chord behind the TE, merged every 50 steps (panelsim.wake_merge); 0 = off
-    merge_spacing: float = field(default=0.0, metadata={
+    # the study's (STUDY_NUMERICS; docs/method.md §2.10): same-sign runs of free nodes shorter
+    # than this many delta, older than 1 chord behind the TE, merged every 50 steps
+    # (panelsim.wake_merge); 0 = off
+    merge_spacing: float = field(default=STUDY_NUMERICS["merge_spacing"], metadata={
         "help": "merge dense wake nodes: run extent / delta (0: off)", "flag": "--merge-spacing"})
     tree_theta: float = field(default=0.6, metadata={
         "help": "opening criterion (r_target + r_source) / distance"})
     tree_order: int = field(default=12, metadata={"help": "multipole / local expansion terms"})
-    tree_near_cutoff: float = field(default=12.0, metadata={
+    tree_near_cutoff: float = field(default=STUDY_NUMERICS["tree_near_cutoff"], metadata={
         "help": "exact Krasny kernel within this many delta (wake targets; fast method)",
         "flag": "--near-cutoff"})
     tree_body_cutoff: float = field(default=30.0, metadata={
@@ -284,8 +298,9 @@ class _GaitFields:
 #: the gait and section fields and their seed defaults
 GAIT_FIELDS = {f.name: f.default for f in dataclasses.fields(_GaitFields)}
 #: fields added after the seed study ran, left out of a case's identity at these defaults
-LATER_FIELDS = {**GAIT_FIELDS, "acceleration": "none", "merge_spacing": 0.0,
-                "tree_near_cutoff": 12.0}
+LATER_FIELDS = {**GAIT_FIELDS, **{k: PLAIN_NUMERICS[k] for k in ("acceleration",
+                                                                   "merge_spacing",
+                                                                   "tree_near_cutoff")}}
 
 
 def _as_dict(self):
@@ -345,8 +360,10 @@ class PrescribedCase(_GaitFields, _CaseNumerics):
     rho: float = 1000.0
     envelope_m: float = 9.0
     # the exact reference by default for towed foils: strong-wake loads move ~1e-3 with the far
-    # wake frozen at 15 c (docs/method.md §2.11)
+    # wake frozen at 15 c (docs/method.md §2.11); for the same reason no merging (the plain path)
     wake_method: str = "direct"
+    merge_spacing: float = PLAIN_NUMERICS["merge_spacing"]
+    tree_near_cutoff: float = PLAIN_NUMERICS["tree_near_cutoff"]
 
     def __post_init__(self):
         _check_fields(self)
@@ -405,14 +422,15 @@ class SwimmerCase(_GaitFields, _CaseNumerics):
     thickness: float = 0.1
     rho: float = 1000.0
     envelope_m: float = 9.0
-    u0: float | str = 0.1            # m/s, or "scaling" (Garrick-based estimate of the final speed)
+    # m/s, or "scaling" (Garrick-based estimate of the final speed; the study's, STUDY_NUMERICS)
+    u0: float | str = STUDY_NUMERICS["u0"]
     tolerance: float = 1e-4          # steady state when |C_T,net| < tolerance (seed) ...
     steady_cycles: int = 2           # ... in this many consecutive cycles (means over them) ...
     min_cycles: int = 3              # ... and not before this many cycles (start-up transient)
     max_cycles: int = 400
-    # steady-state acceleration: "none" (the seed's plain run) or "newton" speed restarts
-    # (panelsim.steady_state; docs/method.md §2.7)
-    acceleration: str = "none"
+    # steady-state acceleration: "newton" speed restarts (the study's, STUDY_NUMERICS;
+    # panelsim.steady_state; docs/method.md §2.7) or "none" (the seed's plain run)
+    acceleration: str = STUDY_NUMERICS["acceleration"]
 
     def __post_init__(self):
         _check_fields(self)

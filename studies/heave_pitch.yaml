@@ -24,6 +24,11 @@ numerics:                # the seed's (config.yaml)
   wake_method: fast
   delta: 0.06
   te_panel_factor: 0.4
+  # this study ran on the plain path (before these were the defaults); kept so that its cases,
+  # case hashes and committed results stay what they are
+  acceleration: none
+  merge_spacing: 0.0
+  tree_near_cutoff: 12.0
 
 sweeps:
   heave_pitch:

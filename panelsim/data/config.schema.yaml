@@ -191,8 +191,8 @@ $defs:
         default: 3
         description: cycles before steady state may be declared (start-up transient)
       u0:
-        description: "start policy: initial speed in m/s (seed 0.1) or 'scaling' (estimate of the final speed)"
-        default: 0.1
+        description: "start policy: initial speed in m/s (seed 0.1) or 'scaling' (estimate of the final speed; the default, panelsim.params.STUDY_NUMERICS)"
+        default: scaling
         oneOf:
           - {type: number, exclusiveMinimum: 0}
           - {type: string, enum: [scaling]}
@@ -204,18 +204,18 @@ $defs:
       acceleration:
         type: string
         enum: [none, newton]
-        default: none
-        description: "steady-state acceleration: 'none' (plain coupling, the seed) or 'newton' speed restarts (docs/method.md §2.7)"
+        default: newton
+        description: "steady-state acceleration: 'newton' speed restarts (the default, panelsim.params.STUDY_NUMERICS; docs/method.md §2.7) or 'none' (plain coupling, the seed)"
       merge_spacing:
         type: number
         minimum: 0
         maximum: 2
-        default: 0.0
+        default: 1.0
         description: "merge same-sign runs of wake vortices closer than this many delta, more than 1 c behind the TE (0: off; docs/method.md §2.10)"
       tree_near_cutoff:
         type: number
         minimum: 0
-        default: 12.0
+        default: 6.0
         description: "exact Krasny kernel within this many delta of a wake target (fast method; docs/method.md §2.10)"
       freeze_distance:
         type: number

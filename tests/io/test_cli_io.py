@@ -8,6 +8,9 @@ import xarray as xr
 
 from panelsim.cli import main
 
+#: the plain path's flags (the CLI's defaults are the study's numerics since issue 20 §7)
+PLAIN = ["--u0", "0.1", "--acceleration", "none", "--merge-spacing", "0", "--near-cutoff", "12"]
+
 
 def _run(args):
     return subprocess.run([sys.executable, "-m", "panelsim", *args], capture_output=True, text=True)
@@ -122,7 +125,7 @@ def test_diverging_swimmer_exits_3(tmp_path):
     out = tmp_path / "x.nc"
     r = _run(["run", "--Li", "0.4", "--A-star", "0.5", "--DC", "1", "--f", "1", "--N", "20",
               "--N-step", "20", "--max-cycles", "2", "--min-cycles", "1", "--m-star", "1e-3",
-              "-o", str(out)])
+              *PLAIN, "-o", str(out)])
     assert r.returncode == 3 and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not out.exists()
 
@@ -146,12 +149,13 @@ def _case_files(tmp_path):
     import panelsim
     from panelsim import io
 
-    small = dict(N=20, N_step=20)
+    small = dict(N=20, N_step=20, u0=0.1, acceleration="none", merge_spacing=0.0,
+                 tree_near_cutoff=12.0)
     files = {"swimmer": tmp_path / "swimmer.nc", "prescribed": tmp_path / "prescribed.nc",
              "steady": tmp_path / "steady.nc", "failed": tmp_path / "failed.nc"}
     assert main(["run", "--Li", "0.4", "--A-star", "0.5", "--DC", "0.5", "--f", "1", "--N", "20",
                  "--N-step", "20", "--max-cycles", "2", "--min-cycles", "1", "--snapshots",
-                 "0.5,1", "-o", str(files["swimmer"])]) == 0
+                 "0.5,1", *PLAIN, "-o", str(files["swimmer"])]) == 0
     assert main(["prescribed", "--A-star", "0.5", "--k", "1", "--N", "20", "--N-step", "20",
                  "--cycles", "1", "-o", str(files["prescribed"])]) == 0
     assert main(["steady", "--airfoil", "teardrop", "--N", "40", "-o", str(files["steady"])]) == 0

@@ -136,7 +136,8 @@ def test_new_variables_have_units_and_long_names(tmp_path):
     assert main(["run", "--Li", "0.4", "--heave", "0.2", "--pitch-deg", "10", "--phase-deg",
                  "90", "--pivot", "0.25", "--section", "naca0012", "--DC", "0.5", "--f", "1",
                  "--N", "20", "--N-step", "20", "--max-cycles", "2", "--min-cycles", "1",
-                 "--snapshots", "1", "-o", str(out)]) == 0
+                 "--snapshots", "1", "--u0", "0.1", "--acceleration", "none", "--merge-spacing",
+                 "0", "--near-cutoff", "12", "-o", str(out)]) == 0
     ds = xr.open_dataset(out)
     for name in ("h", "moment", "power_heave", "power_pitch", "moment_mean", "C_M",
                  "moment_amplitude", "C_M_amplitude", "power_heave_mean", "power_pitch_mean",

@@ -66,7 +66,7 @@ def test_unknown_acceleration_is_a_parameter_error():
 @pytest.fixture(scope="module")
 def runs():
     kw = dict(Li=0.08, A_star=0.5, DC=0.5, f=1.0, N=40, N_step=40, u0="scaling",
-              freeze_distance=15.0)
+              freeze_distance=15.0, merge_spacing=0.0, tree_near_cutoff=12.0)   # no merging
     fast = panelsim.simulate(panelsim.SwimmerCase(acceleration="newton", **kw))
     tight = panelsim.simulate(panelsim.SwimmerCase(acceleration="none", tolerance=1e-6, **kw))
     return fast, tight
@@ -97,7 +97,7 @@ def test_restarted_run_matches_the_tight_plain_steady_state(runs):
 @pytest.fixture(scope="module")
 def continuous_runs():
     kw = dict(Li=0.4, A_star=0.7, DC=1.0, f=1.0, N=50, N_step=50, u0="scaling",
-              freeze_distance=15.0)
+              freeze_distance=15.0, merge_spacing=0.0, tree_near_cutoff=12.0)   # no merging
     fast = panelsim.simulate(panelsim.SwimmerCase(acceleration="newton", **kw))
     tight = panelsim.simulate(panelsim.SwimmerCase(acceleration="none", tolerance=1e-6,
                                                    max_cycles=300, **kw))
@@ -147,12 +147,14 @@ def test_wake_merge_keeps_kelvin_first_moment_and_the_chain_consistent():
     assert np.max(np.abs(phi1 - phi0)) < 1e-5 * np.max(np.abs(phi0))
 
 
-def test_wake_merging_is_off_by_default_and_leaves_the_case_identity():
+def test_wake_merging_off_leaves_the_case_identity():
+    """Merging is the study's default (1 delta); off (0) it is left out of the case identity."""
     from panelsim.params import Numerics
     from panelsim.wake_merge import NoMerge, WakeMerger, wake_merger
 
-    assert isinstance(wake_merger(Numerics(), 0.07), NoMerge)
-    assert "merge_spacing" not in panelsim.SwimmerCase().as_dict()
+    assert isinstance(wake_merger(Numerics(merge_spacing=0.0), 0.07), NoMerge)
+    assert "merge_spacing" not in panelsim.SwimmerCase(merge_spacing=0.0).as_dict()
+    assert panelsim.SwimmerCase().as_dict()["merge_spacing"] == 1.0
     on = panelsim.SwimmerCase(merge_spacing=0.5)
     assert on.as_dict()["merge_spacing"] == 0.5
     m = wake_merger(on.numerics(), on.chord)
@@ -169,7 +171,7 @@ def test_merged_dense_wake_run_keeps_kelvin_and_the_speed():
     (benchmarks/bench_dense_wake.py): |dU/U| <= 1e-5; 1e-4 here is a failure of the merging,
     still far below the 3e-3 by which the cycle means move over these cycles."""
     kw = dict(Li=0.4, A_star=0.3, DC=0.2, N=40, N_step=40, u0="scaling", tolerance=1e-300,
-              max_cycles=3)
+              max_cycles=3, acceleration="none", tree_near_cutoff=12.0)
     counts = {}
 
     def run(spacing):

@@ -26,7 +26,9 @@ pytestmark = pytest.mark.physics
 
 CHORD = 0.07
 LOW = dict(N=40, N_step=40)
-SWIMMER = dict(Li=0.08, A_star=0.5, DC=0.5, f=1.0, **LOW)
+# the plain path explicitly (the package's defaults are the study's numerics)
+SWIMMER = dict(Li=0.08, A_star=0.5, DC=0.5, f=1.0, u0=0.1, acceleration="none",
+               merge_spacing=0.0, tree_near_cutoff=12.0, **LOW)
 PRESCRIBED = dict(A_star=0.5, k=1.0, n_cycles=60, **LOW)
 REL = 1e-3
 
@@ -81,7 +83,8 @@ def test_freezing_is_a_prefix_that_never_moves_or_changes_circulation():
     N, N_step, U, k, fd = 40, 40, 0.1, 1.0, 2.0
     kin = PitchKinematics(0.5, k * U / CHORD)
     dt = kin.T_burst / N_step
-    num = Numerics(N=N, N_step=N_step, wake_method="fast", freeze_distance=fd)
+    num = Numerics(N=N, N_step=N_step, wake_method="fast", freeze_distance=fd,
+                   merge_spacing=0.0, tree_near_cutoff=12.0)   # no merging: circulations kept
     sim = Simulation(teardrop(N, CHORD), num, 1000.0, dt)
     nf_prev, x_prev, z_prev, g_prev = 0, np.empty(0), np.empty(0), np.empty(0)
     for n in range(6 * N_step):

@@ -8,10 +8,13 @@ from panelsim.geometry import to_inertial
 
 pytestmark = pytest.mark.physics
 
+#: the plain path (the package's defaults are the study's numerics since issue 20 §7)
+PLAIN = dict(u0=0.1, acceleration="none", merge_spacing=0.0, tree_near_cutoff=12.0)
+
 
 def _snapshot(N):
     case = panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=0.5, f=1.0, N=N, N_step=60, max_cycles=2,
-                                wake_method="direct")
+                                wake_method="direct", **PLAIN)
     return panelsim.simulate(case, snapshot_cycle_fractions=[0.25, 0.5])
 
 
@@ -57,7 +60,7 @@ def _heaving_naca_snapshot(N):
     # heave + pitch about the quarter chord of a NACA 0012: every part of the pose the rebuilt
     # field must use (section, heave h, pivot); at t/T = 0.25 the heave is at its maximum h0
     case = panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=1.0, f=1.0, N=N, N_step=60, max_cycles=2,
-                                wake_method="direct", section="naca0012", heave=0.1,
+                                wake_method="direct", **PLAIN, section="naca0012", heave=0.1,
                                 pitch_deg=5.0, phase_deg=90.0, pivot=0.25)
     return panelsim.simulate(case, snapshot_cycle_fractions=[0.25])
 

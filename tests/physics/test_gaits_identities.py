@@ -17,6 +17,8 @@ from panelsim.theory import linear_a_star
 pytestmark = pytest.mark.physics
 
 SEED_FIELDS = dict(pitch_deg=None, heave=0.0, pivot=0.0, section="teardrop", phase_deg=90.0)
+# the plain path these numbers were stored with (the defaults are the study's numerics now)
+PLAIN = dict(u0=0.1, acceleration="none", merge_spacing=0.0, tree_near_cutoff=12.0)
 # generated on main before the gait fields existed (wake_method="direct": the fast evaluator's
 # compiled tree code can differ in the last bit between a cold numba compile and a cached one)
 MAIN_SWIMMER = {"U_mean": 0.10944262885956044, "CoT": 0.03290453616169862,
@@ -32,7 +34,7 @@ def test_seed_gait_through_the_new_fields_is_unchanged():
     old four-argument solve) in this process."""
     ds = panelsim.simulate(panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=0.5, N=40, N_step=40,
                                                 max_cycles=4, min_cycles=1,
-                                                wake_method="direct", **SEED_FIELDS))
+                                                wake_method="direct", **PLAIN, **SEED_FIELDS))
     for k, v in MAIN_SWIMMER.items():
         assert ds[k].item() == pytest.approx(v, rel=1e-13, abs=0), k
     assert ds.A_star_actual.item() == 0.7
@@ -82,7 +84,8 @@ def test_power_splits_into_heave_and_pitch_parts():
 def _towed_lift(gait, N=80, n_step=80, cycles=2, chord=0.07, U=0.1):
     dt = gait.T_burst / n_step
     sim = Simulation(teardrop(N, chord, 0.02),
-                     Numerics(N=N, N_step=n_step, rollup=False, wake_method="direct"), 1000.0, dt)
+                     Numerics(N=N, N_step=n_step, rollup=False, wake_method="direct",
+                              merge_spacing=0.0, tree_near_cutoff=12.0), 1000.0, dt)
     out = []
     for n in range(cycles * n_step + 1):
         t = n * dt
@@ -119,7 +122,7 @@ def test_self_propelled_heaving_swimmer_balances_thrust_and_drag():
     with |C_T,net| < 1e-4, mean thrust = mean drag to the criterion's bound (as
     tests/physics/test_swimmer.py), and the heave power is all the power (no pitch)."""
     ds = panelsim.simulate(panelsim.SwimmerCase(Li=0.4, heave=0.35, pitch_deg=0.0, DC=1.0, f=1.0,
-                                                N=40, N_step=40, wake_method="direct"))
+                                                N=40, N_step=40, wake_method="direct", **PLAIN))
     assert ds.converged.item() == 1 and abs(ds.C_T_net.item()) < 1e-4
     T, D = ds.thrust_mean.item(), ds.drag_mean.item()
     assert abs(T - D) / D < 1e-4 / (0.4 / 2) * 1.0001

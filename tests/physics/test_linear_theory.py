@@ -18,8 +18,9 @@ def _wagner_ratio(ds_step, N=150, alpha_deg=2.0, thickness=0.02, s_max=30.0):
     assumptions): L(s)/L(inf) with s = 2 U t / c, L(inf) from the steady solve at the same N."""
     c, U = 1.0, 1.0
     dt = ds_step * c / (2 * U)
-    sim = Simulation(teardrop(N, c, thickness), Numerics(N=N, rollup=False, wake_method="direct"),
-                     1.0, dt)
+    sim = Simulation(teardrop(N, c, thickness),
+                     Numerics(N=N, rollup=False, wake_method="direct", merge_spacing=0.0,
+                              tree_near_cutoff=12.0), 1.0, dt)
     l_inf = panelsim.steady_solve("teardrop", alpha_deg, N, thickness=thickness,
                                   chord=c).C_l.item() * 0.5 * U * U * c
     s, lift = [], []

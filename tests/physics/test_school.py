@@ -12,7 +12,9 @@ import panelsim
 from panelsim import ParameterError, PrescribedCase, SchoolCase, SchoolMember, SwimmerCase
 
 TOWED = PrescribedCase(A_star=0.5, k=1.0, N=40, N_step=40, n_cycles=4)
-SWIMMER = SwimmerCase(Li=0.4, A_star=0.7, DC=0.5, N=40, N_step=40, max_cycles=4, min_cycles=1)
+# the plain path explicitly (a school's swimmers couple plainly: no restarts, no merging)
+SWIMMER = SwimmerCase(Li=0.4, A_star=0.7, DC=0.5, N=40, N_step=40, max_cycles=4, min_cycles=1,
+                      u0=0.1, acceleration="none", merge_spacing=0.0, tree_near_cutoff=12.0)
 
 
 @pytest.fixture(scope="module")

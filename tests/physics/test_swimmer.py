@@ -8,13 +8,16 @@ from panelsim.forces import drag_law
 
 pytestmark = pytest.mark.physics
 
-LOW = dict(N=40, N_step=40, wake_method="direct")
+# the plain path explicitly (the package's defaults are the study's numerics; u0 0.1 below)
+LOW = dict(N=40, N_step=40, wake_method="direct", acceleration="none", merge_spacing=0.0,
+           tree_near_cutoff=12.0)
 
 
 @pytest.fixture(scope="module")
 def converged_li04():
     """Li = 0.4, A* = 0.7, DC = 1, f = 1 Hz at low resolution converges in ~27 cycles."""
-    return panelsim.simulate(panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=1.0, f=1.0, **LOW))
+    return panelsim.simulate(panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=1.0, f=1.0, u0=0.1,
+                                                  **LOW))
 
 
 def test_steady_state_balance(converged_li04):
@@ -56,7 +59,8 @@ def test_density_independence():
     out = []
     for rho in (1000.0, 500.0):
         out.append(panelsim.simulate(panelsim.SwimmerCase(Li=0.08, A_star=0.5, DC=0.5, f=1.0,
-                                                          rho=rho, max_cycles=3, **LOW)))
+                                                          rho=rho, max_cycles=3, u0=0.1,
+                                                          **LOW)))
     a, b = out
     np.testing.assert_allclose(b.U.values, a.U.values, rtol=1e-9)
     for name in ("U_mean", "C_T", "C_P", "CoT", "eta", "St", "k"):
@@ -66,7 +70,7 @@ def test_density_independence():
 
 def test_cycle_limit_is_reported_not_converged():
     ds = panelsim.simulate(panelsim.SwimmerCase(Li=0.08, A_star=0.5, DC=0.5, f=1.0, max_cycles=2,
-                                                **LOW))
+                                                u0=0.1, **LOW))
     assert ds.converged.item() == 0 and ds.status_code.item() == 1
     assert abs(ds.C_T_net.item()) > 1e-4 and ds.n_cycles.item() == 2
     assert "cycle limit" in ds.attrs["status"]
@@ -76,7 +80,7 @@ def test_intermittent_coast_is_unforced_deceleration():
     """During the coast the foil is at theta = 0: thrust ~ 0 up to the decaying wake's effect, and
     the speed decays under the U^2 drag law."""
     ds = panelsim.simulate(panelsim.SwimmerCase(Li=0.08, A_star=0.5, DC=0.5, f=1.0, max_cycles=3,
-                                                **LOW))
+                                                u0=0.1, **LOW))
     t = ds.time.values
     coast = (t > 2.0 + 1.3) & (t < 2.0 + 1.95)   # inside the second cycle's coast
     assert np.all(ds.theta.values[coast] == 0.0)
@@ -90,7 +94,8 @@ def test_discretisation_case_doubling_resolution():
     doubling N or N_step changes Ubar and CoT by < 3 % at N = N_step = 48 (measured: N x2:
     +1.5 %, -2.3 %; N_step x2: -1.0 %, -1.6 %). At the paper's 150 the full sweep measured
     N x2: -0.21 %, -1.26 % and N_step x2: -0.35 %, -0.18 % (< 2 %, as the seed)."""
-    base = dict(Li=0.08, A_star=0.5, DC=0.5, f=1.0, u0="scaling")
+    base = dict(Li=0.08, A_star=0.5, DC=0.5, f=1.0, u0="scaling", acceleration="none",
+                merge_spacing=0.0, tree_near_cutoff=12.0)
     ref = panelsim.simulate(panelsim.SwimmerCase(N=48, N_step=48, **base))
     for N, S in ((96, 48), (48, 96)):
         ds = panelsim.simulate(panelsim.SwimmerCase(N=N, N_step=S, **base))
@@ -107,7 +112,7 @@ def test_snapshots_hold_the_state_at_their_times():
     from panelsim.flowfield import body_outline
     from panelsim.kinematics import PitchKinematics
 
-    case = panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=1.0, f=1.0, max_cycles=1, **LOW)
+    case = panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=1.0, f=1.0, max_cycles=1, u0=0.1, **LOW)
     ds = panelsim.simulate(case, snapshot_cycle_fractions=[0.3, 0.8])
     kin = PitchKinematics(case.A_star, case.f, case.DC, case.envelope_m)
     dt = kin.T_burst / case.N_step

@@ -9,7 +9,7 @@ import pytest
 import panelsim
 from panelsim import Numerics, ParameterError, PrescribedCase, SwimmerCase
 from panelsim.params import (CASE_NUMERICS, CHOICES, INTEGERS, NUMERICS_FIELDS, RANGES,
-                             _CaseNumerics, check_can_converge, check_range)
+                             _CaseNumerics, check_can_converge, check_range, check_value)
 
 CASES = (Numerics, PrescribedCase, SwimmerCase)
 
@@ -125,12 +125,15 @@ def test_case_numerics_are_derived_from_numerics():
     for name in CASE_NUMERICS:
         assert fields[name].default == NUMERICS_FIELDS[name].default, name
         assert fields[name].type == NUMERICS_FIELDS[name].type, name
+    # towed foils are the exact reference: direct wake and the plain path (no merging)
+    own = {"wake_method": "direct", "merge_spacing": 0.0, "tree_near_cutoff": 12.0}
     for cls in (SwimmerCase, PrescribedCase):
         defaults = {f.name: f.default for f in dataclasses.fields(cls)}
         for name in CASE_NUMERICS:
-            if not (cls is PrescribedCase and name == "wake_method"):
+            if cls is PrescribedCase and name in own:
+                assert defaults[name] == own[name], name
+            else:
                 assert defaults[name] == NUMERICS_FIELDS[name].default, (cls, name)
-    assert PrescribedCase().wake_method == "direct"       # the exact reference for towed foils
 
 
 def test_freeze_distance_has_one_default_of_15_chords():
@@ -138,6 +141,40 @@ def test_freeze_distance_has_one_default_of_15_chords():
     assert Numerics().freeze_distance == 15.0
     assert SwimmerCase().freeze_distance == PrescribedCase().freeze_distance == 15.0
     assert SwimmerCase().numerics().freeze_distance == 15.0
+
+
+def test_defaults_are_the_study_numerics():
+    """Issue 20 §7: SwimmerCase(), a school's swimmer, `panelsim run` and the workflow schema
+    default to the numerics the study runs with (config.yaml), from one table
+    (params.STUDY_NUMERICS); the plain path stays available by explicit options."""
+    from pathlib import Path
+
+    import yaml
+
+    from panelsim.cli import build_parser
+    from panelsim.config import load_schema
+    from panelsim.params import PLAIN_NUMERICS, STUDY_NUMERICS
+    from panelsim.school_config import school_from_dict
+
+    study = yaml.safe_load((Path(__file__).resolve().parents[2] / "config.yaml").read_text()
+                           )["numerics"]
+    assert {k: study[k] for k in STUDY_NUMERICS} == STUDY_NUMERICS
+    parser = build_parser()
+    run_args = ["run", "--Li", "0.08", "--A-star", "0.5", "--DC", "0.5", "--f", "1", "-o", "x.nc"]
+    run = parser.parse_args(run_args)
+    member = school_from_dict([{"kind": "swimmer"}]).bodies[0].case
+    schema = load_schema()["$defs"]["numerics"]["properties"]
+    for name, value in study.items():
+        assert getattr(SwimmerCase(), name) == value, name
+        assert getattr(member, name) == value, name
+        assert getattr(run, name) == value, name
+        assert schema[name]["default"] == value, name
+    plain = parser.parse_args(run_args + ["--u0", "0.1", "--acceleration", "none",
+                                          "--merge-spacing", "0", "--near-cutoff", "12"])
+    assert {k: getattr(plain, k) for k in PLAIN_NUMERICS} == PLAIN_NUMERICS
+    # towed foils keep the plain numerics (the exact reference: direct wake, no merging)
+    pres = PrescribedCase()
+    assert (pres.merge_spacing, pres.tree_near_cutoff, pres.wake_method) == (0.0, 12.0, "direct")
 
 
 def test_cli_numerics_flags_come_from_the_dataclasses():
@@ -182,7 +219,7 @@ def test_ranges_table_is_consistent_with_the_field_types():
                 assert f.name in RANGES and ((f.type == "int") == (f.name in INTEGERS)), f.name
             elif f.type == "str":
                 assert f.name in CHOICES
-            check_range(f.name, f.default) if f.name in RANGES else None
+            check_value(f.name, f.default, str(f.type))   # every default is allowed
 
 
 # ---- wrong argument types to simulate ---------------------------------------------------------

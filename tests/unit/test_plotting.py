@@ -253,7 +253,8 @@ def snapshot_run(tmp_path_factory):
     path = tmp_path_factory.mktemp("anim") / "case.nc"
     rc = cli.main(["run", "--Li", "0.4", "--A-star", "0.7", "--DC", "0.5", "--f", "1",
                    "--N", "32", "--N-step", "32", "--max-cycles", "2", "--min-cycles", "1", "--snapshots", "8",
-                   "-o", str(path)])
+                   "--u0", "0.1", "--acceleration", "none", "--merge-spacing", "0",
+                   "--near-cutoff", "12", "-o", str(path)])
     assert rc == 0
     return path
 

@@ -278,6 +278,24 @@ def test_files_without_a_new_field_match_when_it_is_at_its_default(tmp_path):
         check_case_file(p, "x", dataclasses.replace(case, collocation_inset=0.2))
 
 
+def test_a_file_without_the_later_numerics_ran_on_the_plain_path(tmp_path):
+    """A case_json without acceleration, merge_spacing, tree_near_cutoff (a file of the plain
+    path, or written before these existed) is not a case of the study's numerics, which are
+    the defaults now (issue 20 §7)."""
+    import xarray as xr
+    plain = SwimmerCase(Li=0.4, A_star=0.7, DC=0.5, N=40, N_step=40, acceleration="none",
+                        merge_spacing=0.0, tree_near_cutoff=12.0)
+    d = plain.as_dict()
+    assert not {"acceleration", "merge_spacing", "tree_near_cutoff"} & set(d)
+    p = tmp_path / "plain.nc"
+    xr.Dataset(attrs={"case_json": json.dumps(d)}).to_netcdf(p)
+    check_case_file(p, "x", plain)
+    with pytest.raises(CaseFileError, match="acceleration missing"):
+        check_case_file(p, "x", dataclasses.replace(plain, acceleration="newton"))
+    with pytest.raises(CaseFileError, match="merge_spacing missing"):
+        check_case_file(p, "x", SwimmerCase(Li=0.4, A_star=0.7, DC=0.5, N=40, N_step=40))
+
+
 def test_command_line_numerics_win_over_the_preset(raw_config):
     """`--config preset=quick numerics='{N: 40}'`: the command line wins over the preset."""
     cfg = copy.deepcopy(raw_config)

@@ -29,7 +29,9 @@ def summary(ds):
 s = dict(sm.params.study)
 DC, lag = float(sm.params.DC), float(sm.params.lag)
 case = panelsim.SwimmerCase(Li=s["Li"], A_star=s["A_star"], DC=DC, f=s["f"], N=s["N"],
-                            N_step=s["N_step"], max_cycles=s["max_cycles"], u0="scaling")
+                            N_step=s["N_step"], max_cycles=s["max_cycles"], u0="scaling",
+                            # the plain path this study ran on (no longer the defaults)
+                            acceleration="none", merge_spacing=0.0, tree_near_cutoff=12.0)
 t0 = time.perf_counter()
 row = {"DC": DC, "lag_deg": lag}
 nc = os.path.splitext(sm.output[0])[0] + ".nc"
