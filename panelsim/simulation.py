@@ -67,7 +67,7 @@ class Simulation:
         self.wake = WakeState()
         # wake influence, body far field and far-wake freezing of numerics.wake_method
         self.wake_model = wake_model(numerics, section.chord)
-        self.merge_dense_wake = wake_merger(numerics, section.chord)   # no-op unless opted in
+        self.merge_dense_wake = wake_merger(numerics, section.chord)   # no-op at merge_spacing 0
         self.mu_history = []       # up to two previous body solutions
         self.last: StepOutput | None = None
         self.pushed_out = 0        # wake nodes moved out of the body (diagnostic)
@@ -114,7 +114,7 @@ class Simulation:
 
     def advance_wake(self):
         """Roll up the free wake over dt (forward Euler), shed the TE panel (Kelvin), apply
-        the wake model's far-wake policy and the opt-in node merging (docs/method.md §2.10)."""
+        the wake model's far-wake policy and the node merging (merge_spacing; 0: off) (docs/method.md §2.10)."""
         s, wake = self.last, self.wake
         tip_x, tip_z = s.tip_x, s.tip_z
         if self.numerics.rollup:

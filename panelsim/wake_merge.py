@@ -112,7 +112,7 @@ class WakeMerger:
 
 
 class NoMerge:
-    """Merging off (the default): the wake is left as shed."""
+    """Merging off (merge_spacing = 0, the plain path): the wake is left as shed."""
 
     removed = 0
 
