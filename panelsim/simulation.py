@@ -114,7 +114,8 @@ class Simulation:
 
     def advance_wake(self):
         """Roll up the free wake over dt (forward Euler), shed the TE panel (Kelvin), apply
-        the wake model's far-wake policy and the node merging (merge_spacing; 0: off) (docs/method.md §2.10)."""
+        the wake model's far-wake policy and the node merging (merge_spacing; 0: off;
+        docs/method.md §2.10)."""
         s, wake = self.last, self.wake
         tip_x, tip_z = s.tip_x, s.tip_z
         if self.numerics.rollup:
