@@ -68,6 +68,9 @@ RANGES = {
     "phase_deg": (-360.0, 360.0, True, True, "phase by which the pitch leads the heave, degrees"),
     "pivot": (-0.5, 1.5, True, True, "pitch axis x_p / chord from the leading edge"),
     "envelope_power": (1, 2, True, True, "power of the burst envelope (1: the seed's)"),
+    # panelsim animate: a GIF stores frame delays in whole 1/100 s (1..65535), and browsers and
+    # many viewers play delays under 2/100 s at 10 fps; so from a 100 s frame to a 20 ms one
+    "fps": (0.01, 50.0, True, True, "GIF frames per second"),
 }
 
 #: ranges of the optional reals (None allowed: "not given"), same layout as RANGES
@@ -94,6 +97,19 @@ U0_WORDS = ("scaling",)
 #: their Numerics defaults)
 CASE_NUMERICS = ("N", "N_step", "delta", "te_panel_factor", "collocation_inset", "rollup",
                  "wake_method", "freeze_distance", "merge_spacing", "tree_near_cutoff")
+
+
+#: The study's numerics (config.yaml), the defaults of SwimmerCase (also of a school's swimmers)
+#: and of ``panelsim run``: a Garrick-based starting speed, Newton speed restarts, merged dense
+#: wakes and the exact wake kernel within 6 delta (docs/method.md §2.7, §2.8, §2.10). The plain
+#: path stays available by explicit values (PLAIN_NUMERICS).
+STUDY_NUMERICS = {"u0": "scaling", "acceleration": "newton", "merge_spacing": 1.0,
+                  "tree_near_cutoff": 6.0}
+#: The plain path: the seed's start and the numerics before the accelerations existed. A case
+#: file's case_json omits a later field at this value (LATER_FIELDS); PrescribedCase (the towed
+#: foil, the exact reference, wake_method "direct") keeps it as its defaults.
+PLAIN_NUMERICS = {"u0": 0.1, "acceleration": "none", "merge_spacing": 0.0,
+                  "tree_near_cutoff": 12.0}
 
 
 def describe_range(name):
@@ -271,14 +287,15 @@ class Numerics:
     freeze_distance: float = field(default=15.0, metadata={
         "help": "far wake frozen beyond this many chords from the TE (fast method)",
         "flag": "--freeze-distance"})
-    # opt-in (docs/method.md §2.10): same-sign runs of free nodes shorter than this many delta,
-    # older than 1 chord behind the TE, merged every 50 steps (panelsim.flow.wake_merge); 0 = off
-    merge_spacing: float = field(default=0.0, metadata={
+    # the study's (STUDY_NUMERICS; docs/method.md §2.10): same-sign runs of free nodes shorter
+    # than this many delta, older than 1 chord behind the TE, merged every 50 steps
+    # (panelsim.flow.wake_merge); 0 = off
+    merge_spacing: float = field(default=STUDY_NUMERICS["merge_spacing"], metadata={
         "help": "merge dense wake nodes: run extent / delta (0: off)", "flag": "--merge-spacing"})
     tree_theta: float = field(default=0.6, metadata={
         "help": "opening criterion (r_target + r_source) / distance"})
     tree_order: int = field(default=12, metadata={"help": "multipole / local expansion terms"})
-    tree_near_cutoff: float = field(default=12.0, metadata={
+    tree_near_cutoff: float = field(default=STUDY_NUMERICS["tree_near_cutoff"], metadata={
         "help": "exact Krasny kernel within this many delta (wake targets; fast method)",
         "flag": "--near-cutoff"})
     tree_body_cutoff: float = field(default=30.0, metadata={
@@ -312,8 +329,9 @@ class _GaitFields:
 #: the gait and section fields and their seed defaults
 GAIT_FIELDS = {f.name: f.default for f in dataclasses.fields(_GaitFields)}
 #: fields added after the seed study ran, left out of a case's identity at these defaults
-LATER_FIELDS = {**GAIT_FIELDS, "acceleration": "none", "merge_spacing": 0.0,
-                "tree_near_cutoff": 12.0}
+LATER_FIELDS = {**GAIT_FIELDS, **{k: PLAIN_NUMERICS[k] for k in ("acceleration",
+                                                                   "merge_spacing",
+                                                                   "tree_near_cutoff")}}
 
 
 def _as_dict(self):

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 from ..errors import ParameterError
 from ..motion.case_gait import case_gait, is_seed_gait
-from ..params import (_CaseNumerics, _GaitFields, check_fields, check_range,
-                      check_steps_per_cycle, describe_range)
+from ..params import (PLAIN_NUMERICS, STUDY_NUMERICS, _CaseNumerics, _GaitFields, check_fields,
+                      check_range, check_steps_per_cycle, describe_range)
 
 
 def _check_gait(case):
@@ -47,8 +47,10 @@ class PrescribedCase(_GaitFields, _CaseNumerics):
     rho: float = 1000.0
     envelope_m: float = 9.0
     # the exact reference by default for towed foils: strong-wake loads move ~1e-3 with the far
-    # wake frozen at 15 c (docs/method.md §2.11)
+    # wake frozen at 15 c (docs/method.md §2.11); for the same reason no merging (the plain path)
     wake_method: str = "direct"
+    merge_spacing: float = PLAIN_NUMERICS["merge_spacing"]
+    tree_near_cutoff: float = PLAIN_NUMERICS["tree_near_cutoff"]
 
     def __post_init__(self):
         check_fields(self)
@@ -82,14 +84,15 @@ class SwimmerCase(_GaitFields, _CaseNumerics):
     thickness: float = 0.1
     rho: float = 1000.0
     envelope_m: float = 9.0
-    u0: float | str = 0.1            # m/s, or "scaling" (Garrick-based estimate of the final speed)
+    # m/s, or "scaling" (Garrick-based estimate of the final speed; the study's, STUDY_NUMERICS)
+    u0: float | str = STUDY_NUMERICS["u0"]
     tolerance: float = 1e-4          # steady state when |C_T,net| < tolerance (seed) ...
     steady_cycles: int = 2           # ... in this many consecutive cycles (means over them) ...
     min_cycles: int = 3              # ... and not before this many cycles (start-up transient)
     max_cycles: int = 400
-    # steady-state acceleration: "none" (the seed's plain run) or "newton" speed restarts
-    # (panelsim.runs.steady_state; docs/method.md §2.7)
-    acceleration: str = "none"
+    # steady-state acceleration: "newton" speed restarts (the study's, STUDY_NUMERICS;
+    # panelsim.runs.steady_state; docs/method.md §2.7) or "none" (the seed's plain run)
+    acceleration: str = STUDY_NUMERICS["acceleration"]
 
     def __post_init__(self):
         check_fields(self)
