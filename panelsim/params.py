@@ -71,11 +71,22 @@ RANGES = {
     # panelsim animate: a GIF stores frame delays in whole 1/100 s (1..65535), and browsers and
     # many viewers play delays under 2/100 s at 10 fps; so from a 100 s frame to a 20 ms one
     "fps": (0.01, 50.0, True, True, "GIF frames per second"),
+    # the body's own dynamics (docs/method.md §5), SI per metre of span
+    "torsion_damping": (0.0, 1e12, True, True, "torsional damper D at the pivot, N m s/rad per m"),
+    "pitch_inertia": (0.0, 1e12, True, True, "pitch moment of inertia about the pivot I, kg m^2/m"),
+    "heave_stiffness": (0.0, 1e12, True, True, "heave spring K_h, N/m per m"),
+    "heave_damping": (0.0, 1e12, True, True, "heave damper D_h, N s/m per m"),
+    "coupling_tolerance": (0.0, 1e-3, False, True,
+                           "strong-coupling residual / the loads' scale rho U^2 c^2 (or c)"),
 }
 
 #: ranges of the optional reals (None allowed: "not given"), same layout as RANGES
 OPTIONAL_RANGES = {
     "pitch_deg": (-89.0, 89.0, True, True, "pitch amplitude theta0, degrees (None: from A_star)"),
+    "torsion_stiffness": (0.0, 1e12, True, True,
+                          "torsional spring K at the pivot, N m/rad per m (None: rigid pitch)"),
+    "heave_mass": (0.0, 1e12, True, True,
+                   "heave mass m, kg/m (None: a swimmer's body mass; needed for a towed foil)"),
 }
 
 #: names whose values must be integers (the dataclass fields say so too; check_range needs it)
@@ -326,10 +337,28 @@ class _GaitFields:
     envelope_power: int = 1          # burst envelope y_s**power (1: the seed's)
 
 
+@dataclass(frozen=True)
+class _DynamicsFields:
+    """The body's own degrees of freedom (docs/method.md §5), all off by default: a torsional
+    spring at the pivot whose base the pitch gait drives, I θ̈ + D (θ̇ − θ̇_b) + K (θ − θ_b) =
+    M_fluid, and a free heave of the pivot, m z̈ + D_h ż + K_h z = L_fluid (SI per m span)."""
+
+    torsion_stiffness: float | None = None  # K, N m/rad per m; None: the pitch is the gait's
+    torsion_damping: float = 0.0            # D, N m s/rad per m
+    pitch_inertia: float = 0.0              # I about the pivot (the centre of mass), kg m^2/m
+    free_heave: bool = False                # the heave is the body's own (no prescribed heave)
+    heave_mass: float | None = None         # m, kg/m; None: a swimmer's body mass
+    heave_stiffness: float = 0.0            # K_h, N/m per m
+    heave_damping: float = 0.0              # D_h, N s/m per m
+    coupling_tolerance: float = 1e-10       # strong coupling: residual / the loads' scale
+
+
 #: the gait and section fields and their seed defaults
 GAIT_FIELDS = {f.name: f.default for f in dataclasses.fields(_GaitFields)}
+#: the body-dynamics fields and their defaults (off)
+DYNAMICS_FIELDS = {f.name: f.default for f in dataclasses.fields(_DynamicsFields)}
 #: fields added after the seed study ran, left out of a case's identity at these defaults
-LATER_FIELDS = {**GAIT_FIELDS, **{k: PLAIN_NUMERICS[k] for k in ("acceleration",
+LATER_FIELDS = {**GAIT_FIELDS, **DYNAMICS_FIELDS, **{k: PLAIN_NUMERICS[k] for k in ("acceleration",
                                                                    "merge_spacing",
                                                                    "tree_near_cutoff")}}
 

@@ -27,27 +27,15 @@ loosely coupled step diverges.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import SolverDivergenceError
+from ..theory.typical_section import added_heave_mass, added_pitch_inertia
 
 NEWMARK_BETA = 0.25
 NEWMARK_GAMMA = 0.5
-
-
-def added_pitch_inertia(rho, chord, pivot):
-    """Thin plate's added moment of inertia about the pivot x_p = pivot c, kg m²/m:
-    π ρ b⁴ (1/8 + a²), b = c/2, a = 2 pivot − 1 (Theodorsen 1935; 0.221 ρ c⁴ about the LE)."""
-    b, a = 0.5 * chord, 2.0 * pivot - 1.0
-    return math.pi * rho * b ** 4 * (0.125 + a * a)
-
-
-def added_heave_mass(rho, chord):
-    """Thin plate's added mass in heave, π ρ b² = π ρ c²/4, kg/m (Theodorsen 1935)."""
-    return math.pi * rho * (0.5 * chord) ** 2
 
 
 @dataclass(frozen=True)
@@ -235,3 +223,39 @@ class PassiveBody:
         if self.heave is not None:
             a.append(self.z.a)
         return np.array(a)
+
+
+def dynamics_on(case):
+    """True if the case has a body dynamics of its own (a torsional spring or a free heave)."""
+    return case.torsion_stiffness is not None or case.free_heave
+
+
+def passive_body(case, dt, pivot, body_mass=None):
+    """The :class:`PassiveBody` of a case's dynamics fields, or None when they are all off.
+    body_mass: a swimmer's mass, the default heave mass (kg/m)."""
+    if not dynamics_on(case):
+        return None
+    rho, c = case.rho, case.chord
+    pitch = heave = None
+    if case.torsion_stiffness is not None:
+        pitch = Oscillator(case.pitch_inertia, case.torsion_damping, case.torsion_stiffness,
+                           added_pitch_inertia(pivot) * rho * c ** 4)
+    if case.free_heave:
+        m = body_mass if case.heave_mass is None else case.heave_mass
+        heave = Oscillator(m, case.heave_damping, case.heave_stiffness,
+                           added_heave_mass() * rho * c ** 2)
+    speed = max(getattr(case, "U", 0.0), case.f * c)
+    return PassiveBody(pitch, heave, dt, rho=rho, chord=c, speed_scale=speed,
+                       tolerance=case.coupling_tolerance)
+
+
+def coupled_step(sim, body: PassiveBody, x_le, U, base, pivot):
+    """One strongly coupled step of a lone body (a flow.simulation.Simulation ``sim``): the
+    converged StepOutput, kept by the simulation, and the realised motion."""
+    def solve(motion, commit, push_out):
+        return sim.solve(x_le, motion.theta, motion.theta_dot, U, motion.h, motion.h_dot, pivot,
+                         commit=commit, push_out=push_out)
+
+    out, motion = body.step(solve, base)
+    sim.accept(out)
+    return out, motion

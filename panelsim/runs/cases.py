@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 from ..errors import ParameterError
 from ..motion.case_gait import case_gait, is_seed_gait
-from ..params import (PLAIN_NUMERICS, STUDY_NUMERICS, _CaseNumerics, _GaitFields, check_fields,
+from ..params import (PLAIN_NUMERICS, STUDY_NUMERICS, _CaseNumerics, _DynamicsFields, _GaitFields,
+                      check_fields,
                       check_range, check_steps_per_cycle, describe_range)
 
 
@@ -28,8 +29,25 @@ def _check_gait(case):
         object.__setattr__(case, "_gait_cache", case_gait(case))
 
 
+def _check_dynamics(case):
+    """Cross-field checks of the body dynamics (docs/method.md §5): a free heave replaces a
+    prescribed one, and a towed foil's free heave needs its mass."""
+    if not case.free_heave:
+        return
+    if case.heave != 0.0:
+        raise ParameterError("free_heave", True, "with heave = 0: a free heave replaces the "
+                             f"prescribed heave (heave={case.heave})")
+    if case.gait_file is not None and any(case_gait(case).motion(t).h != 0.0
+                                          for t in (0.1, 0.3, 0.6, 0.9)):
+        raise ParameterError("free_heave", True, "with a gait file whose h column is zero: a "
+                             "free heave replaces the prescribed heave")
+    if case.heave_mass is None and not hasattr(case, "mass"):
+        raise ParameterError("heave_mass", None, "a mass in kg/m, needed for the free heave of a "
+                             f"towed foil: {describe_range('heave_mass')}")
+
+
 @dataclass(frozen=True)
-class PrescribedCase(_GaitFields, _CaseNumerics):
+class PrescribedCase(_DynamicsFields, _GaitFields, _CaseNumerics):
     """A foil towed at constant speed U, pitching about its leading edge (the seed's gait) or
     moving with any gait and section of the gait fields (docs/method.md §6;
     :mod:`panelsim.motion.case_gait` says how A_star, heave, pitch_deg and gait_file combine).
@@ -63,6 +81,7 @@ class PrescribedCase(_GaitFields, _CaseNumerics):
                                  ) from None
         check_steps_per_cycle(self)
         _check_gait(self)
+        _check_dynamics(self)
 
     @property
     def f(self) -> float:
@@ -70,7 +89,7 @@ class PrescribedCase(_GaitFields, _CaseNumerics):
 
 
 @dataclass(frozen=True)
-class SwimmerCase(_GaitFields, _CaseNumerics):
+class SwimmerCase(_DynamicsFields, _GaitFields, _CaseNumerics):
     """The seed's self-propelled swimmer: virtual body with drag law + pitching teardrop, or
     any gait and section of the gait fields (docs/method.md §6; see :mod:`panelsim.motion.case_gait`)."""
 
@@ -98,6 +117,7 @@ class SwimmerCase(_GaitFields, _CaseNumerics):
         check_fields(self)
         check_steps_per_cycle(self)
         _check_gait(self)
+        _check_dynamics(self)
 
     @property
     def C_D(self) -> float:

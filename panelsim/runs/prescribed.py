@@ -17,7 +17,9 @@ from ..params import check_section_name
 from ..params import check_panel_count, check_range, require
 from .cases import PrescribedCase
 from ..flow.simulation import Simulation
+from .passive import DYNAMICS_SERIES, dynamics_scalars, realised_a_star, step_records
 from .swimmer import gait_scalars
+from ..dynamics.structure import coupled_step, passive_body
 
 STEADY_WAKE_LENGTH = 1.0e5  # chords: the starting vortex this far away changes C_l by ~1e-5
 
@@ -41,12 +43,20 @@ def simulate_prescribed(case: PrescribedCase, progress=False):
     rec = {k: np.empty(n_steps) for k in ("time", "theta", "x_le", "thrust", "lift", "power",
                                           "circulation_bound", "circulation_wake", "h",
                                           "moment", "power_heave", "power_pitch")}
+    body = passive_body(case, dt, pivot)      # None: every motion prescribed (the default)
+    if body is not None:
+        rec.update({k: np.empty(n_steps) for k in DYNAMICS_SERIES})
     for n in range(n_steps):
         t = n * dt
         x_le = -U * t
         mo = kin.motion(t)
+        if body is None:
+            out = sim.solve_motion(x_le, mo, U, pivot)
+        else:
+            out, mo = coupled_step(sim, body, x_le, U, mo, pivot)
+            for k, v in step_records(body, mo, out).items():
+                rec[k][n] = v
         th = mo.theta
-        out = sim.solve_motion(x_le, mo, U, pivot)
         rec["time"][n] = t
         rec["h"][n] = mo.h
         rec["moment"][n] = out.moment
@@ -67,12 +77,16 @@ def simulate_prescribed(case: PrescribedCase, progress=False):
     t0 = t1 - T_cycle
     tm = window_mean(rec["time"], rec["thrust"], t0, t1)
     pm = window_mean(rec["time"], rec["power"], t0, t1)
+    extra = {}
+    if body is not None:    # A-normalised coefficients on the realised TE amplitude
+        A_actual = realised_a_star(rec, t0, t1, case.chord, pivot)
+        extra = dynamics_scalars(body, rec, t0, t1, case, U)
     A = A_actual * case.chord
     scal = coefficients(case.rho, case.chord, case.f, A, U, tm, pm, tm * U, None)
     scalars = {"C_T": scal["C_T"], "C_P": scal["C_P"], "eta": scal["eta"],
                "thrust_mean": tm, "power_mean": pm,
                "lift_mean": window_mean(rec["time"], rec["lift"], t0, t1),
-               **gait_scalars(rec, t0, t1, case.rho, case.chord, U, A_actual)}
+               **gait_scalars(rec, t0, t1, case.rho, case.chord, U, A_actual), **extra}
     return build_dataset("prescribed", case.as_dict(), {"time": rec}, scalars,
                          wall_time=time.perf_counter() - wall0, f=case.f)
 
