@@ -28,6 +28,7 @@ import math
 import os
 from dataclasses import dataclass
 
+from .errors import ParameterError
 from .gaits import Gait, Intermittent, Motion, Pitch, TabulatedGait, build_gait, nominal_a_star
 from .kinematics import PitchKinematics
 from .sections import make_section
@@ -96,6 +97,39 @@ def case_a_star(case, gait=None) -> float:
     actual (un-enveloped) motion, :func:`panelsim.gaits.nominal_a_star`."""
     gait = case_gait(case) if gait is None else gait
     return nominal_a_star(gait, case.chord)
+
+
+#: below this peak-to-peak trailing-edge amplitude / chord a body counts as still: C_T and C_P
+#: scale as 1 / A*^2, and the loads of a still body are the solver's round-off, so the
+#: coefficients normalised by its own amplitude mean nothing (and A* = 0 divides by zero)
+STILL_A_STAR = 1e-6
+
+
+def is_still(case, gait=None) -> bool:
+    """True if the case's motion leaves its trailing edge still (A* < :data:`STILL_A_STAR`):
+    ``pitch_deg = 0`` without heave, a gait file of zeros, a pitch about the trailing edge."""
+    return not case_a_star(case, gait) >= STILL_A_STAR
+
+
+def check_moves(case, gait=None) -> None:
+    """Raise ParameterError unless the body moves: a lone body (``run``, ``prescribed``, a sweep)
+    that does not move has no amplitude-normalised coefficients. The error names what makes it
+    still: the gait file, ``pitch_deg`` (zero without heave), ``pivot`` or ``heave``.  A still body
+    in a school is allowed (panelsim.school): it is not refused there."""
+    if not is_still(case, gait):
+        return
+    A = case_a_star(case, gait)
+    if case.gait_file is not None:
+        name, value = "gait_file", case.gait_file
+    elif case.heave == 0.0 and case.pitch_deg is not None and case.pitch_deg == 0.0:
+        name, value = "pitch_deg", case.pitch_deg
+    elif case.heave == 0.0 and case.pivot != 0.0:
+        name, value = "pivot", case.pivot
+    else:
+        name, value = "heave", case.heave
+    raise ParameterError(name, value, f"a gait that moves the trailing edge (this one gives "
+                         f"A* = {A:.3g} < {STILL_A_STAR:g}): a lone body that does not move has no "
+                         "amplitude-normalised C_T, C_P (a still body may run in a school)")
 
 
 def case_section(case):

@@ -32,7 +32,7 @@ import math
 import re
 from collections.abc import Mapping
 
-from .case_gait import gait_id_suffix
+from .case_gait import check_moves, gait_id_suffix
 from .errors import ParameterError
 from .params import GAIT_FIELDS, SwimmerCase
 
@@ -196,6 +196,7 @@ def case_table(config: Mapping) -> dict[str, dict]:
         for row in expand_block(block, numerics):
             try:
                 case = swimmer_case(row, numerics)
+                check_moves(case)          # a still gait has no A-normalised coefficients
             except ParameterError as e:
                 where = f"sweeps.{bname}.{e.name}" if e.name in SWEEP_KEYS else f"numerics.{e.name}"
                 raise ConfigError(f"config key {where}: value {e.value!r} not allowed; "

@@ -9,7 +9,7 @@ import numpy as np
 
 from .bem import BodyPose, BodySystem, solve_doublets, surface_velocity
 from .forces import body_pressure, pressure_loads
-from .case_gait import case_a_star, case_gait, case_section
+from .case_gait import case_a_star, case_gait, case_section, check_moves
 from .geometry import make_section
 from .io import build_dataset
 from .metrics import coefficients, window_mean
@@ -32,6 +32,7 @@ def simulate_prescribed(case: PrescribedCase, progress=False):
     section = case_section(case)
     kin = case_gait(case)
     pivot = kin.pivot
+    check_moves(case, kin)           # a lone still body: no A-normalised coefficients
     A_actual = case_a_star(case, kin)
     dt = kin.T_burst / case.N_step
     n_steps = int(round(case.n_cycles * kin.T_cycle / dt)) + 1

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .case_gait import case_a_star, case_gait, case_section
+from .case_gait import STILL_A_STAR, case_a_star, case_gait, case_section, is_still
 from .errors import ParameterError, SolverDivergenceError
 from .forces import drag_law
 from .metrics import coefficients
@@ -151,6 +151,10 @@ class SchoolCase:
                                             or not 1 <= self.max_cycles <= 100000):
             raise ParameterError("max_cycles", self.max_cycles, "None or integers in [1, 100000]")
         _check_common_step(bodies)
+        for k, b in enumerate(bodies):
+            if isinstance(b.case, SwimmerCase) and b.case.u0 == "scaling" and is_still(b.case):
+                raise ParameterError(f"bodies[{k}].u0", b.case.u0, "a speed in m/s for a still "
+                                     "self-propelled body (the scaling start needs a motion)")
         if self.wall_z is not None:
             for k, b in enumerate(bodies):
                 sec = b.case.section
@@ -250,6 +254,7 @@ class _Body:
         self.swimmer = isinstance(case, SwimmerCase)
         self.gait = _member_gait(member)
         self.A_actual = case_a_star(case, case_gait(case))
+        self.still = not self.A_actual >= STILL_A_STAR     # no own amplitude to normalise by
         self.dt = self.gait.T_burst / case.N_step
         self.sim = Simulation(case_section(case), case.numerics(), case.rho, self.dt)
         self.x_le = member.x0 * c0
@@ -310,6 +315,8 @@ def _single(school, progress):
     from .swimmer import simulate
 
     b = school.bodies[0]
+    if is_still(b.case):            # the lone-body path refuses a still body; a school reports it
+        return _run(school, progress)
     if isinstance(b.case, SwimmerCase):
         cb = (lambda j, U, ct: progress(j, 0, U, ct)) if callable(progress) else (
             (lambda j, U, ct: print(f"cycle {j:4d}  body 0  U={U:.6f} m/s  C_T,net={ct:+.3e}",
@@ -418,6 +425,7 @@ def _report(progress, j, k, b, gap):
         progress(j, k, c["U"], c["C_T_net"])
     elif progress:
         what = (f"C_T,net={c['C_T_net']:+.3e}" if b.swimmer else
+                f"thrust={c['thrust']:+.4e} N/m" if b.still else
                 f"C_T={c['thrust'] / _thrust_scale(b):+.4f}")
         print(f"cycle {j:4d}  body {k}  U={c['U']:.6f} m/s  {what}  gap={gap:+.4f} c",
               file=sys.stderr, flush=True)
@@ -452,9 +460,19 @@ def body_coefficients(b, window):
     """Cycle-mean coefficients of one body over the cycles ``window`` (list of records)."""
     last = {k: float(np.mean([c[k] for c in window])) for k in window[0]}
     A = b.A_actual * b.case.chord
+    if b.still:     # C_T, C_P ~ 1/A^2 and eta ~ 1/P: undefined for a body that does not move
+        coef = coefficients(b.case.rho, b.case.chord, b.case.f, 1.0, last["U"], last["thrust"],
+                            last["power"], last["TU"], b.m if b.swimmer else None)
+        coef.update({name: np.nan for name in STILL_NAN})
+        coef["St"] = 0.0
+        return last, coef
     coef = coefficients(b.case.rho, b.case.chord, b.case.f, A, last["U"], last["thrust"],
                         last["power"], last["TU"], b.m if b.swimmer else None)
     return last, coef
+
+
+#: the coefficients a still body cannot have (normalised by its own amplitude, or by its power)
+STILL_NAN = ("C_T", "C_P", "eta")
 
 
 def _add_reference(ds, school):
@@ -464,7 +482,7 @@ def _add_reference(ds, school):
     alone = np.full(len(school.bodies), np.nan)
     cache = {}
     for k, b in enumerate(school.bodies):
-        if isinstance(b.case, SwimmerCase):
+        if isinstance(b.case, SwimmerCase) and not is_still(b.case):   # alone: no coefficients
             if b.case not in cache:
                 cache[b.case] = float(simulate(b.case)["CoT"])
             alone[k] = cache[b.case]

@@ -105,6 +105,24 @@ def single_body_dataset(lone: xr.Dataset, school) -> xr.Dataset:
     return annotate_school(ds)
 
 
+def _mark_still_bodies(ds, bodies):
+    """Say why a still body's amplitude-normalised coefficients are NaN (attribute ``comment``
+    on each, and ``still_bodies`` on the Dataset); the other bodies' are unaffected."""
+    from .case_gait import STILL_A_STAR
+    from .school import STILL_NAN
+
+    still = [k for k, b in enumerate(bodies) if b.still]
+    ds.attrs["still_bodies"] = ",".join(map(str, still))
+    if not still:
+        return
+    which = ", ".join(map(str, still))
+    why = (f"NaN for body {which}: it does not move (A* < {STILL_A_STAR:g}), so it has no "
+           "amplitude to normalise by (C_T, C_P) and no power input (eta); its forces and power "
+           "are reported as usual")
+    for name in STILL_NAN:
+        ds[name].attrs["comment"] = why
+
+
 def school_dataset(school, bodies, times, gaps, converged, T_cycle, pushed_out, has_swimmers,
                    status=None):
     """Dataset of a coupled school run (bodies: the run's _Body objects, images excluded);
@@ -154,4 +172,5 @@ def school_dataset(school, bodies, times, gaps, converged, T_cycle, pushed_out, 
                            else "towed school: fixed number of cycles"))
     for k in [k for k in ds.attrs if k.startswith("input_")]:
         del ds.attrs[k]
+    _mark_still_bodies(ds, bodies)
     return annotate_school(ds)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import SolverDivergenceError
-from .case_gait import case_a_star, case_gait, case_section
+from .case_gait import case_a_star, case_gait, case_section, check_moves
 from .forces import drag_law
 from .io import build_dataset
 from .metrics import coefficients, cumulative_trapezoid
@@ -143,6 +143,7 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
     section = case_section(case)
     kin = case_gait(case)              # seed: PitchKinematics (docs/method.md §6)
     pivot = kin.pivot
+    check_moves(case, kin)           # a lone still body: no A-normalised coefficients
     A_actual = case_a_star(case, kin)
     dt = kin.T_burst / case.N_step
     sim = Simulation(section, case.numerics(), case.rho, dt)
