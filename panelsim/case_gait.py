@@ -75,7 +75,8 @@ def case_gait(case) -> Gait:
         return cached
     f, c = case.f, case.chord
     if case.gait_file is not None:
-        base = RescaledGait(TabulatedGait.from_csv(case.gait_file, pivot=case.pivot), 1.0 / f)
+        base = RescaledGait(TabulatedGait.from_csv(case.gait_file, pivot=case.pivot,
+                                                  chord=c), 1.0 / f)
         if case.DC == 1.0:
             return base
         return Intermittent(base, case.DC, case.envelope_m, case.envelope_power)

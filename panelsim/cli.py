@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import logging
+import os
 import sys
 
 from .errors import ParameterError, SolverDivergenceError
@@ -217,6 +218,7 @@ def main(argv=None):
 
     try:
         io.check_output_path(args.output)   # before any work: a bad path costs nothing
+        _check_output_is_no_input(args.output, _inputs(args))
         if args.command == "prescribed":
             from .prescribed import simulate_prescribed
 
@@ -232,8 +234,10 @@ def main(argv=None):
             from .school import simulate_school
             from .school_config import load_school_config
 
-            ds = simulate_school(load_school_config(args.config), progress=args.progress,
-                                 reference=args.reference)
+            school = load_school_config(args.config)
+            _check_output_is_no_input(args.output, [
+                (f"bodies[{k}].gait_file", b.case.gait_file) for k, b in enumerate(school.bodies)])
+            ds = simulate_school(school, progress=args.progress, reference=args.reference)
         elif args.command == "animate":
             from .plotting.animation import animate_file
 
@@ -264,6 +268,31 @@ def main(argv=None):
         print(f"panelsim: error: cannot write {args.output!r}: {_one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_PARAMETER
     return EXIT_OK
+
+
+def _inputs(args):
+    """(flag, path) of the files the command reads."""
+    return [(flag, getattr(args, dest)) for flag, dest in
+            (("--config", "config"), ("--gait-file", "gait_file"), ("case", "case"))
+            if getattr(args, dest, None) is not None]
+
+
+def _check_output_is_no_input(output, inputs):
+    """Refuse an output path that resolves to one of the run's inputs (symbolic links followed,
+    hard links compared by inode): writing it would replace the input."""
+    target = os.path.realpath(output)
+    for flag, path in inputs:
+        if path is None:
+            continue
+        same = os.path.realpath(path) == target
+        if not same and os.path.exists(output):
+            try:
+                same = os.path.samefile(path, output)
+            except OSError:
+                same = False
+        if same:
+            raise ParameterError("output", output, f"a path that is not one of the run's inputs "
+                                 f"(it resolves to {flag} {os.fspath(path)!r})")
 
 
 def _parse_snapshots(text):

@@ -9,7 +9,9 @@ converge: ``min_cycles`` and ``steady_cycles`` at most ``max_cycles``). Each sta
 :class:`ConfigError` with a one-line message naming the key and the allowed values.
 
 ``--config numerics='{N: 40}'`` on Snakemake's command line arrives as ``{'N': '40'}`` (strings);
-:func:`coerce_overrides` reads such strings as YAML scalars first.
+:func:`coerce_overrides` reads such strings as YAML scalars first. Snakemake's YAML 1.1 loader
+also keeps ``1e-4`` a string: :func:`resolve_numeric_strings` reads such YAML 1.2 floats as
+numbers wherever the schema wants a number (panelsim.yaml_loader reads panelsim's own YAML).
 """
 from __future__ import annotations
 
@@ -22,7 +24,8 @@ from .errors import ParameterError
 from .params import RANGES, describe_range
 
 __all__ = ["ConfigError", "SCHEMA_RESOURCE", "load_schema", "validate_schema", "apply_preset",
-           "coerce_overrides", "check_ranges", "check_cycles", "effective_config"]
+           "coerce_overrides", "resolve_numeric_strings", "check_ranges", "check_cycles",
+           "effective_config"]
 
 #: the config schema, package data of panelsim (works from a non-editable install)
 SCHEMA_RESOURCE = ("panelsim", "data/config.schema.yaml")
@@ -30,12 +33,11 @@ SCHEMA_RESOURCE = ("panelsim", "data/config.schema.yaml")
 
 def load_schema(path=None) -> dict:
     """The config JSON Schema (a dict): the packaged one, or the YAML file at ``path``."""
-    import yaml
+    from .yaml_loader import load_yaml, read_yaml
     if path is not None:
-        with open(path) as fh:
-            return yaml.safe_load(fh)
+        return read_yaml(path)
     package, name = SCHEMA_RESOURCE
-    return yaml.safe_load(resources.files(package).joinpath(name).read_text())
+    return load_yaml(resources.files(package).joinpath(name).read_text())
 
 
 def _key_path(path: Iterable) -> str:
@@ -119,21 +121,56 @@ def validate_schema(config: dict, schema: dict | None = None, set_default=True) 
 
 
 def _scalar(value):
-    """A command-line string read as a YAML scalar ('40' -> 40, 'false' -> False, '1e-3' ->
-    0.001); anything else unchanged."""
+    """A command-line string read as a YAML scalar by panelsim's loader ('40' -> 40,
+    'false' -> False, '1e-3' -> 0.001); anything else unchanged."""
     if not isinstance(value, str):
         return value
     import yaml
+
+    from .yaml_loader import load_yaml
     try:
-        out = yaml.safe_load(value)
+        out = load_yaml(value)
     except yaml.YAMLError:
         return value
-    if isinstance(out, str):   # YAML 1.1 reads '1e-3' as a string; Python reads it as a number
-        try:
-            return float(out) if any(c.isdigit() for c in out) else value
-        except ValueError:
-            return value
     return out if isinstance(out, (bool, int, float)) else value
+
+
+def resolve_numeric_strings(config, schema: dict | None = None):
+    """Read as numbers, in place, the strings that YAML 1.2 reads as floats ('1e-4', '1e3')
+    wherever the schema wants a number; return ``config``.
+
+    Snakemake loads ``config.yaml`` and ``--configfile`` with YAML 1.1, which keeps ``1e-4`` a
+    string; the user wrote a number, so it is resolved as one (a quoted '1e-4' cannot be told
+    apart from it after Snakemake's load, and is resolved too). Strings where the schema wants a
+    string (``results_dir: 1e3``) are left as they are.
+    """
+    from .yaml_loader import is_yaml12_float
+
+    schema = schema if schema is not None else load_schema()
+
+    def walk(errors):
+        for e in errors:
+            yield e
+            yield from walk(e.context or ())
+
+    for _ in range(100):       # each pass resolves every reported place (nested ones next)
+        changed = False
+        for e in walk(_validator(schema, False).iter_errors(config)):
+            want = e.validator_value if e.validator == "type" else ()
+            want = [want] if isinstance(want, str) else list(want)
+            path = list(e.absolute_path)
+            if not (path and is_yaml12_float(e.instance)
+                    and ("number" in want or "integer" in want)):
+                continue
+            node = config
+            for p in path[:-1]:
+                node = node[p]
+            if node[path[-1]] == e.instance:
+                node[path[-1]] = float(e.instance)
+                changed = True
+        if not changed:
+            return config
+    return config
 
 
 def coerce_overrides(config: dict) -> dict:
@@ -261,9 +298,10 @@ def effective_config(config: dict, schema: dict | None = None,
     """
     schema = schema if schema is not None else load_schema()
     config = coerce_overrides(copy.deepcopy(dict(config)))
+    resolve_numeric_strings(config, schema)      # 1e-4 read by Snakemake's YAML 1.1 loader
     validate_schema(copy.deepcopy(config), schema, set_default=False)
     eff = apply_preset(config)
-    over = coerce_overrides(copy.deepcopy(dict(overrides or {})))
+    over = resolve_numeric_strings(coerce_overrides(copy.deepcopy(dict(overrides or {}))), schema)
     over = {k: v for k, v in over.items() if k not in ("preset", "presets")}
     if over and eff["preset"] != "full":
         eff = _merge(eff, over)

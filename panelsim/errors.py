@@ -9,7 +9,15 @@ class ParameterError(ValueError):
 
     def __init__(self, name, value, allowed):
         self.name, self.value, self.allowed = name, value, allowed
-        super().__init__(f"invalid {name}={value!r}: allowed {allowed}")
+        super().__init__(f"invalid {name}={_short_repr(value)}: allowed {allowed}")
+
+
+def _short_repr(value):
+    """repr, with an integer too long for one readable line (or for repr) shown by its size."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 100:
+        digits = int(value.bit_length() * 0.30103) + 1     # log10(2): about this many digits
+        return f"{'-' if value < 0 else ''}<an integer of about {digits} digits>"
+    return repr(value)
 
 
 class SolverDivergenceError(RuntimeError):

@@ -74,7 +74,7 @@ def check_pivot(pivot):
 def _is_real(v):
     try:
         return math.isfinite(float(v)) and not isinstance(v, bool)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return False
 
 
@@ -399,31 +399,61 @@ class TabulatedGait:
                                               CubicSpline(t, th, bc_type="periodic")))
 
     @classmethod
-    def from_csv(cls, path, pivot=0.0, period=None):
+    def from_csv(cls, path, pivot=0.0, period=None, chord=None):
         """Read a gait file: comma-separated, a header row naming the columns ``t, theta, h``
         (any order; ``#`` starts a comment), t in s, **theta in degrees** (as the CLI's
         ``--pitch-deg``), h in m.  One period of samples, closed (last row = first row at
-        t0 + T) unless ``period`` is given."""
+        t0 + T) unless ``period`` is given.  UTF-8 text, with or without a byte-order mark (as
+        Excel writes it).  theta must lie in the range of ``--pitch-deg`` and, when ``chord``
+        (m) is given, |h| within that of ``--heave`` (h0 / c): ParameterError naming the column
+        and the row otherwise."""
         import csv
+
+        from .params import OPTIONAL_RANGES, RANGES
 
         label = str(path)
         try:
-            with open(path, newline="") as fh:
-                rows = [r for r in csv.reader(line for line in fh
-                                              if line.strip() and not line.lstrip().startswith("#"))]
+            with open(path, "rb") as fh:
+                raw = fh.read()
         except OSError as e:
             raise ParameterError("gait_file", label, f"a readable CSV file ({e.strerror})") from None
+        try:
+            text = raw.decode("utf-8-sig")
+        except UnicodeDecodeError as e:
+            raise ParameterError("gait_file", label, f"a UTF-8 text CSV file (byte {e.start} is "
+                                 "not UTF-8: UTF-16 or binary?)") from None
+        if "\x00" in text:
+            raise ParameterError("gait_file", label, "a UTF-8 text CSV file (found NUL bytes: "
+                                 "UTF-16 or binary?)")
+        lines = [(n, line) for n, line in enumerate(text.splitlines(), start=1)
+                 if line.strip() and not line.lstrip().startswith("#")]
+        rows = [(n, next(csv.reader([line]))) for n, line in lines]
         need = ("t", "theta", "h")
-        header = [c.strip().lower() for c in rows[0]] if rows else []
+        header = [c.strip().lower() for c in rows[0][1]] if rows else []
         if not all(c in header for c in need):
             raise ParameterError("gait_file", label,
                                  "a CSV with a header row naming columns t, theta (deg), h (m)")
         idx = [header.index(c) for c in need]
-        try:
-            data = np.array([[float(r[i]) for i in idx] for r in rows[1:]], dtype=float)
-        except (ValueError, IndexError):
-            raise ParameterError("gait_file", label, "numeric values in every row") from None
-        data = data.reshape(-1, 3)
+        lo, hi = OPTIONAL_RANGES["pitch_deg"][:2]
+        limits = {"theta": (lo, hi, f"[{lo:g}, {hi:g}] degrees (the range of --pitch-deg)")}
+        if chord is not None:
+            h_max = RANGES["heave"][1] * chord
+            limits["h"] = (-h_max, h_max, f"[{-h_max:g}, {h_max:g}] m ({RANGES['heave'][1]:g} "
+                                          "chords, the range of --heave)")
+        data = np.empty((len(rows) - 1, 3))
+        for k, (n, r) in enumerate(rows[1:], start=1):
+            for j, (col, i) in enumerate(zip(need, idx)):
+                where = f"gait_file {label} row {k} (line {n}), column {col}"
+                try:
+                    value = float(r[i])
+                except IndexError:
+                    raise ParameterError(where, None, "a value in every column") from None
+                except ValueError:
+                    raise ParameterError(where, r[i].strip(), "a number") from None
+                vlo, vhi, allowed = limits.get(col, (-math.inf, math.inf, "a finite number"))
+                if not (math.isfinite(value) and vlo <= value <= vhi):
+                    raise ParameterError(where, value, allowed)
+                data[k - 1, j] = value
         return cls(data[:, 0], np.radians(data[:, 1]), data[:, 2], period=period, pivot=pivot,
                    source=label)
 
@@ -561,7 +591,7 @@ def build_gait(f, chord, *, A_star=None, pitch_deg=None, heave=0.0, phase_deg=0.
         if A_star is not None or pitch_deg is not None or heave or phase_deg:
             raise ParameterError("gait_file", gait_file,
                                  "alone: A_star, pitch_deg, heave, phase_deg come from the file")
-        base = TabulatedGait.from_csv(gait_file, pivot=pivot)
+        base = TabulatedGait.from_csv(gait_file, pivot=pivot, chord=chord)
     else:
         if (A_star is None) == (pitch_deg is None):
             raise ParameterError("A_star", A_star, "exactly one of A_star and pitch_deg")

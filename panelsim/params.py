@@ -137,7 +137,10 @@ def check_range(name, value):
         ok = ok and (name not in EVEN or v % 2 == 0)
     else:
         ok = isinstance(value, numbers.Real) and not _is_bool(value)
-        v = float(value) if ok else None
+        try:
+            v = float(value) if ok else None
+        except OverflowError:          # an integer beyond any float, e.g. 10**400
+            ok, v = False, None
         ok = ok and math.isfinite(v)
     ok = ok and (v >= lo if lo_inc else v > lo) and (v <= hi if hi_inc else v < hi)
     if not ok:

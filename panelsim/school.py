@@ -68,10 +68,14 @@ class ShiftedGait:
 
 
 def _real(name, value, lo=-math.inf, hi=math.inf, where=""):
-    if (not isinstance(value, numbers.Real) or isinstance(value, (bool, np.bool_))
-            or not math.isfinite(float(value)) or not lo <= float(value) <= hi):
+    try:
+        v = float(value) if (isinstance(value, numbers.Real)
+                             and not isinstance(value, (bool, np.bool_))) else math.nan
+    except OverflowError:              # an integer beyond any float, e.g. 10**400
+        v = math.nan
+    if not (math.isfinite(v) and lo <= v <= hi):
         raise ParameterError(f"{where}{name}", value, f"a finite real in [{lo:g}, {hi:g}]")
-    return float(value)
+    return v
 
 
 @dataclass(frozen=True)

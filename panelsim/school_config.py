@@ -31,6 +31,9 @@ def school_from_dict(data) -> SchoolCase:
     """Build a :class:`SchoolCase` from parsed YAML (a list of bodies or a mapping)."""
     if isinstance(data, list):
         data = {"bodies": data}
+    if data is None:
+        raise ParameterError("config", None, "a list of bodies or a mapping with bodies (the "
+                             "config is empty)")
     if not isinstance(data, dict):
         raise ParameterError("config", type(data).__name__, "a list of bodies or a mapping "
                              f"with keys {', '.join(SCHOOL_KEYS)}")
@@ -72,13 +75,21 @@ def _member(k, body):
 
 
 def load_school_config(path) -> SchoolCase:
-    """Read a YAML school file (see the module docstring)."""
+    """Read a YAML school file (see the module docstring) with panelsim's YAML loader
+    (panelsim.yaml_loader: 1e-4 is a number, a duplicate key is an error)."""
     import yaml
 
+    from .yaml_loader import one_line, read_yaml
+
     try:
-        with open(path) as fh:
-            data = yaml.safe_load(fh)
-    except (OSError, yaml.YAMLError) as exc:
-        raise ParameterError("config", str(path), f"a readable YAML file ({type(exc).__name__})"
+        data = read_yaml(path)
+    except OSError as exc:
+        raise ParameterError("config", str(path), f"a readable YAML file ({exc.strerror or exc})"
                              ) from None
+    except yaml.YAMLError as exc:
+        raise ParameterError("config", str(path), f"a valid YAML file ({one_line(exc)})"
+                             ) from None
+    if data is None:
+        raise ParameterError("config", str(path), "a YAML file with a list of bodies or a "
+                             "mapping with bodies (the file is empty)")
     return school_from_dict(data)
