@@ -443,16 +443,22 @@ class TabulatedGait:
         data = np.empty((len(rows) - 1, 3))
         for k, (n, r) in enumerate(rows[1:], start=1):
             for j, (col, i) in enumerate(zip(need, idx)):
-                where = f"gait_file {label} row {k} (line {n}), column {col}"
+                at = f"row {k} (line {n}), column {col}"     # the file is the parameter
                 try:
                     value = float(r[i])
                 except IndexError:
-                    raise ParameterError(where, None, "a value in every column") from None
+                    raise ParameterError("gait_file", label, f"a value in every column "
+                                         f"t, theta, h; {at} is missing") from None
                 except ValueError:
-                    raise ParameterError(where, r[i].strip(), "a number") from None
-                vlo, vhi, allowed = limits.get(col, (-math.inf, math.inf, "a finite number"))
-                if not (math.isfinite(value) and vlo <= value <= vhi):
-                    raise ParameterError(where, value, allowed)
+                    raise ParameterError("gait_file", label, f"numeric values; {at} is "
+                                         f"{r[i].strip()!r}") from None
+                vlo, vhi, allowed = limits.get(col, (-math.inf, math.inf, ""))
+                if not math.isfinite(value):
+                    raise ParameterError("gait_file", label, f"finite numbers only (found "
+                                         f"NaN/inf); {at} is {value!r}")
+                if not vlo <= value <= vhi:
+                    raise ParameterError("gait_file", label, f"{col} in {allowed}; {at} is "
+                                         f"{value!r}")
                 data[k - 1, j] = value
         return cls(data[:, 0], np.radians(data[:, 1]), data[:, 2], period=period, pivot=pivot,
                    source=label)

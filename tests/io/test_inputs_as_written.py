@@ -119,10 +119,10 @@ def test_utf16_and_binary_gait_files_exit_2_with_one_line(tmp_path, capsys, cont
 
 
 @pytest.mark.parametrize("old,new,column,allowed", [
-    ("\n0.25,10.000000000000,0", "\n0.25,95,0", "theta", "[-89, 89] degrees"),
-    ("\n0.25,10.000000000000,0", "\n0.25,1e300,0", "theta", "[-89, 89] degrees"),
-    ("\n0.25,10.000000000000,0", "\n0.25,10,0.5", "h", "[-0.14, 0.14] m"),
-    ("\n0.25,10.000000000000,0", "\n0.25,ten,0", "theta", "a number"),
+    ("\n0.25,10.000000000000,0", "\n0.25,95,0", "theta", "theta in [-89, 89] degrees"),
+    ("\n0.25,10.000000000000,0", "\n0.25,1e300,0", "theta", "theta in [-89, 89] degrees"),
+    ("\n0.25,10.000000000000,0", "\n0.25,10,0.5", "h", "h in [-0.14, 0.14] m"),
+    ("\n0.25,10.000000000000,0", "\n0.25,ten,0", "theta", "numeric values"),
 ])
 def test_gait_file_values_are_range_checked_naming_column_and_row(tmp_path, capsys, old, new,
                                                                    column, allowed):
@@ -131,7 +131,8 @@ def test_gait_file_values_are_range_checked_naming_column_and_row(tmp_path, caps
     path.write_text(GAIT.replace(old, new))
     assert _prescribed(tmp_path, path) == 2
     line = _one_error_line(capsys)
-    assert f"row 3 (line 4), column {column}=" in line and allowed in line
+    assert line.startswith("panelsim: error: invalid gait_file=")
+    assert f"row 3 (line 4), column {column} is" in line and allowed in line
     assert not (tmp_path / "out.nc").exists()
 
 
