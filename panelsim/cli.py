@@ -93,7 +93,8 @@ GAIT_HELP = ("How the amplitude flags combine (docs/method.md §6): --A-star alo
              "pitch about the LE (or, with --pivot, the A* target); --heave with --A-star: A* is "
              "the target, theta0 solved for; --pitch-deg gives theta0 directly (A* then comes "
              "from the motion, written as A_star_actual; --A-star is ignored); --heave alone is "
-             "pure heave; --gait-file alone defines the motion, played at the case's f.")
+             "pure heave; --gait-file alone (not with --A-star, --heave or --pitch-deg) defines "
+             "the motion, played at the case's f.")
 
 
 def _add_gait(p, case_cls):
@@ -115,6 +116,9 @@ def _amplitude_kwargs(a):
     --pitch-deg, --heave or --gait-file says what the motion is."""
     kw = {name: getattr(a, name) for name in ("heave", "pitch_deg", "phase_deg", "pivot",
                                               "section", "gait_file", "envelope_power")}
+    if a.A_star is not None and a.gait_file is not None:   # the file's amplitude is the motion's
+        raise ParameterError("A_star", a.A_star, "not with --gait-file: the file defines the "
+                             "motion and its amplitude (A_star_actual); leave --A-star out")
     if a.A_star is not None:
         kw["A_star"] = a.A_star
     elif a.pitch_deg is None and a.gait_file is None:
@@ -231,10 +235,11 @@ def main(argv=None):
             ds = steady_solve(args.airfoil, args.alpha_deg, args.N, args.epsilon, args.tau_deg,
                               args.thickness, args.chord)
         elif args.command == "school":
-            from .school import simulate_school
+            from .school import check_school_can_converge, simulate_school
             from .school_config import load_school_config
 
             school = load_school_config(args.config)
+            check_school_can_converge(school)   # as "run": a school runs to steady state
             _check_output_is_no_input(args.output, [
                 (f"bodies[{k}].gait_file", b.case.gait_file) for k, b in enumerate(school.bodies)])
             ds = simulate_school(school, progress=args.progress, reference=args.reference)

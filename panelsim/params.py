@@ -374,8 +374,9 @@ def _check_steps_per_cycle(case):
                              f"<= {max_steps:.0e})")
 
 
-def check_can_converge(case):
-    """Raise ParameterError if ``case`` (a SwimmerCase) can never reach steady state.
+def check_can_converge(case, max_cycles=None):
+    """Raise ParameterError if ``case`` (a SwimmerCase) can never reach steady state
+    (within ``max_cycles``, default the case's own: a school's limit may replace it).
 
     Steady state needs ``steady_cycles`` consecutive cycles and at least ``min_cycles`` cycles
     (docs/method.md §2.7), so ``max_cycles`` below either can never converge. Such a case is
@@ -383,10 +384,11 @@ def check_can_converge(case):
     the workflow's warm-up use that), so SwimmerCase accepts it; the CLI's ``run`` and the
     workflow config, whose purpose is the steady state, reject it with this check.
     """
+    limit = case.max_cycles if max_cycles is None else max_cycles
     for name in ("min_cycles", "steady_cycles"):
-        if getattr(case, name) > case.max_cycles:
+        if getattr(case, name) > limit:
             raise ParameterError(name, getattr(case, name),
-                                 f"integers <= max_cycles = {case.max_cycles} (steady state "
+                                 f"integers <= max_cycles = {limit} (steady state "
                                  "needs max_cycles >= min_cycles, steady_cycles)")
 
 

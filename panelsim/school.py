@@ -35,7 +35,7 @@ from .errors import ParameterError, SolverDivergenceError
 from .forces import drag_law
 from .metrics import coefficients
 from .multibody import BodyState, OverlapError, SchoolSimulation, check_no_overlap
-from .params import PrescribedCase, SwimmerCase
+from .params import PrescribedCase, SwimmerCase, check_can_converge
 from .simulation import Simulation
 
 
@@ -184,12 +184,30 @@ def _check_common_step(bodies):
                                  f"giving the school's one time step dt = T_burst / N_step = "
                                  f"{dt0:.6g} s of body 0 (this body: {dt:.6g} s)")
         if abs(g.T_cycle - T0) > 1e-12 * T0:
+            if isinstance(b.case, PrescribedCase):      # f = k U / chord is not a field
+                raise ParameterError(f"bodies[{k}].k", b.case.k,
+                                     f"with the cycle period of body 0, T_cycle = {T0:.6g} s "
+                                     f"(this body: f = k U / chord = {b.case.f:.6g} Hz, "
+                                     f"T_cycle = {g.T_cycle:.6g} s)")
             raise ParameterError(f"bodies[{k}].f", b.case.f,
                                  f"with the cycle period of body 0, T_cycle = {T0:.6g} s")
     if any(b.case.rho != bodies[0].case.rho for b in bodies):
         k = next(k for k, b in enumerate(bodies) if b.case.rho != bodies[0].case.rho)
         raise ParameterError(f"bodies[{k}].rho", bodies[k].case.rho,
                              "the rho of body 0 (one fluid)")
+
+
+def check_school_can_converge(school):
+    """The rule of ``panelsim run`` (params.check_can_converge) for every self-propelled body,
+    against the cycle limit the school runs to (its own ``max_cycles`` if set, else the
+    body's); ParameterError naming the body. Used by the CLI's ``school``, whose purpose is
+    the steady state; the Python API still runs fixed-length schools."""
+    for k, b in enumerate(school.bodies):
+        if isinstance(b.case, SwimmerCase):
+            try:
+                check_can_converge(b.case, school.max_cycles)
+            except ParameterError as exc:
+                raise ParameterError(f"bodies[{k}].{exc.name}", exc.value, exc.allowed) from None
 
 
 def _initial_poses(school, bodies=None):
@@ -368,7 +386,8 @@ def _run(school, progress, external="blobs"):
             outs = ss.solve(states)
         except OverlapError as exc:
             exc.time = t            # s; when the bodies met
-            exc.args = (f"{exc.args[0]} at t={t:.4f} s (cycle {t / T_cycle:.2f})",)
+            exc.args = (f"{_overlap_message(exc, bodies)} at t={t:.4f} s "
+                        f"(cycle {t / T_cycle:.2f})",)
             # the records up to the contact (full cycles only), for studies of how bodies meet
             exc.partial = (school_dataset(school, bodies[:M], np.array(times), gaps, False,
                                           T_cycle, ss.pushed_out, bool(swimmers),
@@ -420,6 +439,25 @@ def _run(school, progress, external="blobs"):
                 break
     return school_dataset(school, bodies[:M], np.array(times), gaps, converged, T_cycle,
                           ss.pushed_out, bool(swimmers))
+
+
+def _overlap_message(exc, bodies):
+    """The bodies that met, an image named as the wall image of its body (the images are
+    not reported, so their indices mean nothing to a user)."""
+    i, j = exc.bodies
+    src = [b.image_of for b in bodies]
+
+    def name(k):
+        if src[k] is None:
+            return f"body {k}"
+        return f"the image of body {src[k]} in the wall"
+    if src[i] is None and src[j] is not None and src[j] == i:
+        what = f"body {i} and its image in the wall"
+    elif src[i] is not None and src[j] is not None:     # two images: their bodies met
+        what = f"bodies {src[i]} and {src[j]}"
+    else:
+        what = f"{name(i)} and {name(j)}"
+    return f"{what} overlap or touch, closer than a panel length"
 
 
 def _report(progress, j, k, b, gap):
