@@ -11,10 +11,9 @@ import yaml
 
 from panelsim import PrescribedCase, SchoolMember, SwimmerCase
 from panelsim.cli import main
-from panelsim.config import effective_config, load_schema, resolve_numeric_strings
+from panelsim.config import effective_config, load_schema
 from panelsim.errors import ParameterError
 from panelsim.school_config import load_school_config
-from panelsim.yaml_loader import load_yaml
 
 CONFIG = Path(__file__).resolve().parents[2] / "config.yaml"
 
@@ -27,12 +26,14 @@ def _one_error_line(capsys):
 
 # --- YAML ---------------------------------------------------------------------------------------
 def test_the_loader_reads_exponent_floats_as_numbers():
+    from panelsim.yaml_loader import load_yaml
     data = load_yaml("a: 1e-4\nb: 1e3\nc: 2.5E+2\nd: 1.0e-4\ne: name1e3\nf: 7\n")
     assert data == {"a": 1e-4, "b": 1000.0, "c": 250.0, "d": 1e-4, "e": "name1e3", "f": 7}
     assert yaml.safe_load("a: 1e-4") == {"a": "1e-4"}     # PyYAML's own loader is untouched
 
 
 def test_the_loader_refuses_duplicate_keys_but_allows_merge_overrides():
+    from panelsim.yaml_loader import load_yaml
     with pytest.raises(yaml.YAMLError, match="duplicate key 'Li'"):
         load_yaml("Li: 0.08\nLi: 0.4\n")
     assert load_yaml("b: &b {x: 1}\nm:\n  <<: *b\n  x: 2\n")["m"] == {"x": 2}
@@ -52,7 +53,7 @@ def test_a_school_config_reads_exponent_floats(tmp_path):
     ("# only a comment\n", "the file is empty"),
     ("- kind: prescribed\n- kind: prescribed\n  x0: 1" + "0" * 400 + "\n",
      "invalid bodies[1].x0=<an integer of about 401 digits>"),
-])
+], ids=["duplicate-key", "empty", "comment-only", "400-digit-x0"])
 def test_bad_school_files_exit_2_with_one_line(tmp_path, capsys, text, expect):
     path = tmp_path / "s.yaml"
     path.write_text(text)
@@ -70,6 +71,7 @@ def test_the_workflow_config_resolves_yaml12_floats_where_numbers_belong():
     assert eff["numerics"]["tolerance"] == 1e-4 and type(eff["numerics"]["tolerance"]) is float
     assert eff["sweeps"]["continuous"]["Li"] == [0.04, 0.08]
     assert eff["results_dir"] == "1e3"
+    from panelsim.config import resolve_numeric_strings
     assert resolve_numeric_strings({"sweeps": {"b": {"Li": ["1e-1"]}}},
                                    load_schema())["sweeps"]["b"]["Li"] == [0.1]
 
@@ -108,7 +110,8 @@ def test_a_gait_file_with_a_byte_order_mark_is_read(tmp_path):
 
 
 @pytest.mark.parametrize("content", [GAIT.encode("utf-16"), GAIT.encode("utf-16-le"),
-                                     bytes(range(256))])
+                                     bytes(range(256))],
+                         ids=["utf-16", "utf-16-le", "binary"])
 def test_utf16_and_binary_gait_files_exit_2_with_one_line(tmp_path, capsys, content):
     path = tmp_path / "g.csv"
     path.write_bytes(content)

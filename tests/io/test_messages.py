@@ -40,7 +40,7 @@ def test_a_towed_foil_with_another_cycle_is_named_by_k():
     assert "f=" not in str(exc.value).split(":")[0]
 
 
-@pytest.mark.parametrize("text", ["", "# nothing here\n", "~\n"])
+@pytest.mark.parametrize("text", ["", "# nothing here\n", "~\n"], ids=["empty", "comment", "null"])
 def test_an_empty_config_says_the_file_is_empty(tmp_path, capsys, text):
     path = tmp_path / "s.yaml"
     path.write_text(text)
@@ -58,7 +58,7 @@ def test_an_empty_config_says_the_file_is_empty(tmp_path, capsys, text):
      "bodies[0].min_cycles"),
     ("bodies:\n- kind: swimmer\n  N: 24\n  N_step: 24\n  min_cycles: 1\n  steady_cycles: 3\n"
      "max_cycles: 2\n", "bodies[0].steady_cycles"),
-])
+], ids=["own-max_cycles", "school-max_cycles", "steady_cycles"])
 def test_a_school_swimmer_that_cannot_converge_is_refused_like_run(tmp_path, capsys, yaml_text,
                                                                     name):
     path = tmp_path / "s.yaml"
