@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import logging
+import os
 import sys
 
 from .errors import ParameterError, SolverDivergenceError
@@ -92,7 +93,8 @@ GAIT_HELP = ("How the amplitude flags combine (docs/method.md §6): --A-star alo
              "pitch about the LE (or, with --pivot, the A* target); --heave with --A-star: A* is "
              "the target, theta0 solved for; --pitch-deg gives theta0 directly (A* then comes "
              "from the motion, written as A_star_actual; --A-star is ignored); --heave alone is "
-             "pure heave; --gait-file alone defines the motion, played at the case's f.")
+             "pure heave; --gait-file alone (not with --A-star, --heave or --pitch-deg) defines "
+             "the motion, played at the case's f.")
 
 
 def _add_gait(p, case_cls):
@@ -114,6 +116,9 @@ def _amplitude_kwargs(a):
     --pitch-deg, --heave or --gait-file says what the motion is."""
     kw = {name: getattr(a, name) for name in ("heave", "pitch_deg", "phase_deg", "pivot",
                                               "section", "gait_file", "envelope_power")}
+    if a.A_star is not None and a.gait_file is not None:   # the file's amplitude is the motion's
+        raise ParameterError("A_star", a.A_star, "not with --gait-file: the file defines the "
+                             "motion and its amplitude (A_star_actual); leave --A-star out")
     if a.A_star is not None:
         kw["A_star"] = a.A_star
     elif a.pitch_deg is None and a.gait_file is None:
@@ -219,6 +224,7 @@ def main(argv=None):
 
     try:
         io.check_output_path(args.output)   # before any work: a bad path costs nothing
+        _check_output_is_no_input(args.output, _inputs(args))
         if args.command == "prescribed":
             from .runs.prescribed import simulate_prescribed
 
@@ -231,11 +237,14 @@ def main(argv=None):
             ds = steady_solve(args.airfoil, args.alpha_deg, args.N, args.epsilon, args.tau_deg,
                               args.thickness, args.chord)
         elif args.command == "school":
-            from .school.simulate import simulate_school
+            from .school.simulate import check_school_can_converge, simulate_school
             from .school.config import load_school_config
 
-            ds = simulate_school(load_school_config(args.config), progress=args.progress,
-                                 reference=args.reference)
+            school = load_school_config(args.config)
+            check_school_can_converge(school)   # as "run": a school runs to steady state
+            _check_output_is_no_input(args.output, [
+                (f"bodies[{k}].gait_file", b.case.gait_file) for k, b in enumerate(school.bodies)])
+            ds = simulate_school(school, progress=args.progress, reference=args.reference)
         elif args.command == "animate":
             from .post.plotting.animation import animate_file
 
@@ -266,6 +275,31 @@ def main(argv=None):
         print(f"panelsim: error: cannot write {args.output!r}: {_one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_PARAMETER
     return EXIT_OK
+
+
+def _inputs(args):
+    """(flag, path) of the files the command reads."""
+    return [(flag, getattr(args, dest)) for flag, dest in
+            (("--config", "config"), ("--gait-file", "gait_file"), ("case", "case"))
+            if getattr(args, dest, None) is not None]
+
+
+def _check_output_is_no_input(output, inputs):
+    """Refuse an output path that resolves to one of the run's inputs (symbolic links followed,
+    hard links compared by inode): writing it would replace the input."""
+    target = os.path.realpath(output)
+    for flag, path in inputs:
+        if path is None:
+            continue
+        same = os.path.realpath(path) == target
+        if not same and os.path.exists(output):
+            try:
+                same = os.path.samefile(path, output)
+            except OSError:
+                same = False
+        if same:
+            raise ParameterError("output", output, f"a path that is not one of the run's inputs "
+                                 f"(it resolves to {flag} {os.fspath(path)!r})")
 
 
 def _parse_snapshots(text):

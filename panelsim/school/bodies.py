@@ -8,7 +8,7 @@ import numpy as np
 
 from ..dynamics.forward import drag_law
 from ..flow.simulation import Simulation
-from ..motion.case_gait import case_a_star, case_gait, case_section
+from ..motion.case_gait import STILL_A_STAR, case_a_star, case_gait, case_section
 from ..runs.cases import SwimmerCase
 from ..runs.metrics import coefficients
 from ..runs.recording import TimeSeries, cycle_means
@@ -64,6 +64,7 @@ class Body:
         self.swimmer = isinstance(case, SwimmerCase)
         self.gait = member_gait(member)
         self.A_actual = case_a_star(case, case_gait(case))
+        self.still = not self.A_actual >= STILL_A_STAR     # no own amplitude to normalise by
         self.dt = self.gait.T_burst / case.N_step
         self.sim = Simulation(case_section(case), case.numerics(), case.rho, self.dt)
         self.x_le = member.x0 * c0
@@ -112,6 +113,16 @@ def body_coefficients(b, window):
     """Cycle-mean coefficients of one body over the cycles ``window`` (list of records)."""
     last = {k: float(np.mean([c[k] for c in window])) for k in window[0]}
     A = b.A_actual * b.case.chord
+    if b.still:     # C_T, C_P ~ 1/A^2 and eta ~ 1/P: undefined for a body that does not move
+        coef = coefficients(b.case.rho, b.case.chord, b.case.f, 1.0, last["U"], last["thrust"],
+                            last["power"], last["TU"], b.m if b.swimmer else None)
+        coef.update({name: np.nan for name in STILL_NAN})
+        coef["St"] = 0.0
+        return last, coef
     coef = coefficients(b.case.rho, b.case.chord, b.case.f, A, last["U"], last["thrust"],
                         last["power"], last["TU"], b.m if b.swimmer else None)
     return last, coef
+
+
+#: the coefficients a still body cannot have (normalised by its own amplitude, or by its power)
+STILL_NAN = ("C_T", "C_P", "eta")

@@ -30,19 +30,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..motion.case_gait import case_gait, case_section
+from ..motion.case_gait import case_gait, case_section, is_still
 from ..dynamics.forward import forward_step, forward_step_failure
 from ..errors import ParameterError, SolverDivergenceError
 from .bodies import Body, cycle_record, member_gait, swimmer_steady, thrust_scale
 from .multibody import BodyState, OverlapError, SchoolSimulation, check_no_overlap
+from ..params import check_can_converge
 from ..runs.cases import PrescribedCase, SwimmerCase
 
 
 def _real(name, value, lo=-math.inf, hi=math.inf, where=""):
-    if (not isinstance(value, numbers.Real) or isinstance(value, (bool, np.bool_))
-            or not math.isfinite(float(value)) or not lo <= float(value) <= hi):
+    try:
+        v = float(value) if (isinstance(value, numbers.Real)
+                             and not isinstance(value, (bool, np.bool_))) else math.nan
+    except OverflowError:              # an integer beyond any float, e.g. 10**400
+        v = math.nan
+    if not (math.isfinite(v) and lo <= v <= hi):
         raise ParameterError(f"{where}{name}", value, f"a finite real in [{lo:g}, {hi:g}]")
-    return float(value)
+    return v
 
 
 @dataclass(frozen=True)
@@ -122,6 +127,10 @@ class SchoolCase:
                                             or not 1 <= self.max_cycles <= 100000):
             raise ParameterError("max_cycles", self.max_cycles, "None or integers in [1, 100000]")
         _check_common_step(bodies)
+        for k, b in enumerate(bodies):
+            if isinstance(b.case, SwimmerCase) and b.case.u0 == "scaling" and is_still(b.case):
+                raise ParameterError(f"bodies[{k}].u0", b.case.u0, "a speed in m/s for a still "
+                                     "self-propelled body (the scaling start needs a motion)")
         if self.wall_z is not None:
             for k, b in enumerate(bodies):
                 sec = b.case.section
@@ -147,12 +156,30 @@ def _check_common_step(bodies):
                                  f"giving the school's one time step dt = T_burst / N_step = "
                                  f"{dt0:.6g} s of body 0 (this body: {dt:.6g} s)")
         if abs(g.T_cycle - T0) > 1e-12 * T0:
+            if isinstance(b.case, PrescribedCase):      # f = k U / chord is not a field
+                raise ParameterError(f"bodies[{k}].k", b.case.k,
+                                     f"with the cycle period of body 0, T_cycle = {T0:.6g} s "
+                                     f"(this body: f = k U / chord = {b.case.f:.6g} Hz, "
+                                     f"T_cycle = {g.T_cycle:.6g} s)")
             raise ParameterError(f"bodies[{k}].f", b.case.f,
                                  f"with the cycle period of body 0, T_cycle = {T0:.6g} s")
     if any(b.case.rho != bodies[0].case.rho for b in bodies):
         k = next(k for k, b in enumerate(bodies) if b.case.rho != bodies[0].case.rho)
         raise ParameterError(f"bodies[{k}].rho", bodies[k].case.rho,
                              "the rho of body 0 (one fluid)")
+
+
+def check_school_can_converge(school):
+    """The rule of ``panelsim run`` (params.check_can_converge) for every self-propelled body,
+    against the cycle limit the school runs to (its own ``max_cycles`` if set, else the
+    body's); ParameterError naming the body. Used by the CLI's ``school``, whose purpose is
+    the steady state; the Python API still runs fixed-length schools."""
+    for k, b in enumerate(school.bodies):
+        if isinstance(b.case, SwimmerCase):
+            try:
+                check_can_converge(b.case, school.max_cycles)
+            except ParameterError as exc:
+                raise ParameterError(f"bodies[{k}].{exc.name}", exc.value, exc.allowed) from None
 
 
 def _initial_poses(school, bodies=None):
@@ -241,6 +268,8 @@ def _single(school, progress):
     from ..runs.swimmer import simulate
 
     b = school.bodies[0]
+    if is_still(b.case):            # the lone-body path refuses a still body; a school reports it
+        return _run(school, progress)
     if isinstance(b.case, SwimmerCase):
         cb = (lambda j, U, ct: progress(j, 0, U, ct)) if callable(progress) else (
             (lambda j, U, ct: print(f"cycle {j:4d}  body 0  U={U:.6f} m/s  C_T,net={ct:+.3e}",
@@ -288,7 +317,8 @@ def _run(school, progress, external="blobs"):
             outs = ss.solve(states)
         except OverlapError as exc:
             exc.time = t            # s; when the bodies met
-            exc.args = (f"{exc.args[0]} at t={t:.4f} s (cycle {t / T_cycle:.2f})",)
+            exc.args = (f"{_overlap_message(exc, bodies)} at t={t:.4f} s "
+                        f"(cycle {t / T_cycle:.2f})",)
             # the records up to the contact (full cycles only), for studies of how bodies meet
             exc.partial = (school_dataset(school, bodies[:M], np.array(times), gaps, False,
                                           T_cycle, ss.pushed_out, bool(swimmers),
@@ -333,6 +363,25 @@ def _run(school, progress, external="blobs"):
                           ss.pushed_out, bool(swimmers))
 
 
+def _overlap_message(exc, bodies):
+    """The bodies that met, an image named as the wall image of its body (the images are
+    not reported, so their indices mean nothing to a user)."""
+    i, j = exc.bodies
+    src = [b.image_of for b in bodies]
+
+    def name(k):
+        if src[k] is None:
+            return f"body {k}"
+        return f"the image of body {src[k]} in the wall"
+    if src[i] is None and src[j] is not None and src[j] == i:
+        what = f"body {i} and its image in the wall"
+    elif src[i] is not None and src[j] is not None:     # two images: their bodies met
+        what = f"bodies {src[i]} and {src[j]}"
+    else:
+        what = f"{name(i)} and {name(j)}"
+    return f"{what} overlap or touch, closer than a panel length"
+
+
 def _report(progress, j, k, b, gap):
     """One progress line (or callback) per cycle per body."""
     c = b.cycles[-1]
@@ -340,6 +389,7 @@ def _report(progress, j, k, b, gap):
         progress(j, k, c["U"], c["C_T_net"])
     elif progress:
         what = (f"C_T,net={c['C_T_net']:+.3e}" if b.swimmer else
+                f"thrust={c['thrust']:+.4e} N/m" if b.still else
                 f"C_T={c['thrust'] / thrust_scale(b):+.4f}")
         print(f"cycle {j:4d}  body {k}  U={c['U']:.6f} m/s  {what}  gap={gap:+.4f} c",
               file=sys.stderr, flush=True)
@@ -352,7 +402,7 @@ def _add_reference(ds, school):
     alone = np.full(len(school.bodies), np.nan)
     cache = {}
     for k, b in enumerate(school.bodies):
-        if isinstance(b.case, SwimmerCase):
+        if isinstance(b.case, SwimmerCase) and not is_still(b.case):   # alone: no coefficients
             if b.case not in cache:
                 cache[b.case] = float(simulate(b.case)["CoT"])
             alone[k] = cache[b.case]

@@ -13,7 +13,7 @@ PACKAGE = Path(__file__).resolve().parents[2] / "panelsim"
 
 #: lowest first; a module may import from its own folder (without cycles) and from lower layers
 LAYERS = (
-    ("_version", "errors", "numba_cache"),
+    ("_version", "errors", "numba_cache", "yaml_loader"),
     ("params",),
     ("io",),
     ("theory",),
