@@ -55,6 +55,43 @@ VARIABLES = {
     "power_pitch_mean": ("W m-1", "mean pitch power over the averaging window", ""),
     "A_star_actual": ("1", "A* of the actual (un-enveloped) motion: peak-to-peak TE excursion / "
                       "chord; normalises C_T and C_P", "coeffs"),
+    # the body's own dynamics (docs/method.md §5)
+    "theta_base": ("rad", "pitch of the torsional spring's base: the gait's pitch (the drive)",
+                   "I theta'' + D (theta' - theta_b') + K (theta - theta_b) = M"),
+    "spring_deflection": ("rad", "spring deflection theta - theta_b", ""),
+    "spring_moment": ("N m m-1", "spring's moment on the body -K (theta - theta_b), per span", ""),
+    "damper_moment": ("N m m-1", "torsional damper's moment on the body -D (theta' - theta_b'), "
+                      "per span", ""),
+    "heave_spring_force": ("N m-1", "heave spring's force on the body -K_h z, per span",
+                           "m z'' + D_h z' + K_h z = L"),
+    "heave_damper_force": ("N m-1", "heave damper's force on the body -D_h z', per span", ""),
+    "coupling_iterations": ("1", "flow solves of the strongly coupled step (Broyden)", ""),
+    "coupling_iterations_mean": ("1", "mean flow solves per strongly coupled step", ""),
+    "coupling_iterations_max": ("1", "most flow solves in one strongly coupled step", ""),
+    "power_damper": ("W m-1", "power dissipated in the dampers D (theta' - theta_b')^2 + D_h z'^2, "
+                     "per span", ""),
+    "power_actuator": ("W m-1", "actuator power: the drive through the spring's base "
+                       "(M_spring theta_b') or a rigid pitch (-M theta'), plus a prescribed "
+                       "heave's -L h', per span", ""),
+    "power_damper_mean": ("W m-1", "mean damper power over the last cycle", ""),
+    "power_actuator_mean": ("W m-1", "mean actuator power over the last cycle (= fluid + damper "
+                            "power over a periodic cycle)", ""),
+    "theta_amplitude": ("rad", "first-harmonic amplitude of the realised pitch over the last cycle",
+                        ""),
+    "theta_phase_deg": ("degree", "phase of the realised pitch's first harmonic relative to the "
+                        "drive theta_b (positive: leads)", ""),
+    "heave_amplitude": ("m", "first-harmonic amplitude of the realised heave over the last cycle",
+                        ""),
+    "heave_phase_deg": ("degree", "phase of the realised heave's first harmonic relative to the "
+                        "drive theta_b (positive: leads)", ""),
+    "U_dynamics": ("m s-1", "speed U of the nondimensional structural numbers: the towing speed, "
+                   "or a swimmer's mean speed over its last cycle", ""),
+    "K_star": ("1", "torsional stiffness K* = K / (rho U^2 c^2), U = U_dynamics", ""),
+    "I_star": ("1", "pitch inertia I* = I / (rho c^4) about the pivot", ""),
+    "D_star": ("1", "torsional damping D* = D / (rho U c^3), U = U_dynamics", ""),
+    "heave_mass_star": ("1", "heave mass m* = m / (rho c^2)", ""),
+    "heave_stiffness_star": ("1", "heave stiffness K_h* = K_h / (rho U^2), U = U_dynamics", ""),
+    "heave_damping_star": ("1", "heave damping D_h* = D_h / (rho U c), U = U_dynamics", ""),
     "snapshot_h": ("m", "heave of the pivot at a wake snapshot", ""),
     "snapshot_h_dot": ("m s-1", "heave rate of the pivot at a wake snapshot", ""),
     "U": ("m s-1", "swimming speed, positive in the swimming direction", ""),

@@ -84,12 +84,18 @@ def simulate_prescribed(case: PrescribedCase, progress=False):
         extra = dynamics_scalars(body, rec, t0, t1, case, U)
     A = A_actual * case.chord
     scal = coefficients(case.rho, case.chord, case.f, A, U, tm, pm, tm * U, None)
+    if body is not None:    # efficiency on the actuator's power
+        scal["eta"] = coefficients(case.rho, case.chord, case.f, A, U, tm,
+                                   extra["power_actuator_mean"], tm * U, None)["eta"]
     scalars = {"C_T": scal["C_T"], "C_P": scal["C_P"], "eta": scal["eta"],
                "thrust_mean": tm, "power_mean": pm,
                "lift_mean": window_mean(rec["time"], rec["lift"], t0, t1),
                **gait_scalars(rec, t0, t1, case.rho, case.chord, U, A_actual), **extra}
-    return build_dataset("prescribed", case.as_dict(), {"time": rec}, scalars,
-                         wall_time=time.perf_counter() - wall0, f=case.f)
+    ds = build_dataset("prescribed", case.as_dict(), {"time": rec}, scalars,
+                       wall_time=time.perf_counter() - wall0, f=case.f)
+    if body is not None:
+        ds["eta"].attrs["long_name"] += " (with the actuator power, docs/method.md §5)"
+    return ds
 
 
 def steady_solve(airfoil="vandevooren", alpha_deg=5.0, N=200, epsilon=0.05, tau_deg=18.0,

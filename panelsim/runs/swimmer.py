@@ -24,7 +24,9 @@ from ..motion.case_gait import case_a_star, case_gait, case_section, check_moves
 from ..dynamics.forward import drag_law, forward_step, forward_step_failure
 from ..io import build_dataset
 from .metrics import coefficients
+from .passive import DYNAMICS_SERIES, dynamics_scalars, realised_a_star, step_records
 from .recording import TimeSeries, cycle_means
+from ..dynamics.structure import coupled_step, passive_body
 from ..params import require
 from .cases import SwimmerCase
 from ..flow.simulation import Simulation
@@ -124,7 +126,9 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
     u0 = (scaling_initial_speed(case, A_actual) if case.u0 == "scaling" else float(case.u0))
     accel = speed_policy(case, m, T_cycle)   # speed restarts (panelsim.runs.steady_state)
     steps_per_cycle = T_cycle / dt
-    series = TimeSeries(SERIES_NAMES, int(steps_per_cycle * min(case.max_cycles, 50)) + 16)
+    body = passive_body(case, dt, pivot, body_mass=m)   # None: the gait's pitch and heave
+    names = SERIES_NAMES + (DYNAMICS_SERIES if body is not None else ())
+    series = TimeSeries(names, int(steps_per_cycle * min(case.max_cycles, 50)) + 16)
     snapshots = []
     pending_snaps = []     # absolute times, filled once the final cycle is known
     want_snaps = sorted(snapshot_cycle_fractions or [])
@@ -143,14 +147,19 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
     while True:
         t = n * dt
         mo = kin.motion(t)
+        if body is None:
+            out = sim.solve_motion(x_le, mo, U, pivot)
+            own = {}
+        else:     # the body's own pitch / heave, strongly coupled (panelsim.dynamics)
+            out, mo = coupled_step(sim, body, x_le, U, mo, pivot)
+            own = step_records(body, mo, out)
         th, thd = mo.theta, mo.theta_dot
-        out = sim.solve_motion(x_le, mo, U, pivot)
         thrust = -out.loads.fx
         drag = drag_law(case.rho, case.C_D, S_w, U)
         series.append(time=t, theta=float(th), U=U, x_le=x_le, thrust=thrust, drag=drag,
                       power=out.loads.power, lift=out.loads.fz, h=float(mo.h),
                       moment=out.moment, power_heave=-out.loads.fz * float(mo.h_dot),
-                      power_pitch=-out.moment * float(thd))
+                      power_pitch=-out.moment * float(thd), **own)
         while pending_snaps and t >= pending_snaps[0] - 0.5 * dt:
             pending_snaps.pop(0)
             w = sim.wake
@@ -199,13 +208,19 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
                 start = next_cycle_end - T_cycle
                 pending_snaps = [start + fr * T_cycle for fr in want_snaps]
                 stop_time = pending_snaps[-1]
-    ds = _swimmer_dataset(case, series.view(), cycles, converged, u0, m,
-                          time.perf_counter() - wall0, snapshots, sim, T_cycle, A_actual)
+    rec = series.view()
+    extra = {}
+    if body is not None:    # A-normalised coefficients on the realised TE amplitude
+        t1 = len(cycles) * T_cycle
+        A_actual = realised_a_star(rec, t1 - T_cycle, t1, case.chord, pivot)
+        extra = dynamics_scalars(body, rec, t1 - T_cycle, t1, case, cycles[-1]["U"])
+    ds = _swimmer_dataset(case, rec, cycles, converged, u0, m, time.perf_counter() - wall0,
+                          snapshots, sim, T_cycle, A_actual, extra)
     return finish_record(ds, accel, cycles, converged, case, m, A_actual)
 
 
 def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, sim,
-                     T_cycle, A_actual):
+                     T_cycle, A_actual, extra=None):
     window = cycles[-case.steady_cycles:] if converged else cycles[-1:]
     last = {k: float(np.mean([c[k] for c in window])) for k in window[0]}
     last["C_T_net"] = cycles[-1]["C_T_net"]
@@ -214,6 +229,11 @@ def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, 
                         last["thrust"], last["power"], last["TU"], m)
     # the gait outputs over the same window (cycle j ends at (j + 1) T_cycle)
     t1 = len(cycles) * T_cycle
+    if "power_actuator" in rec:   # a body with dynamics: eta and CoT on the actuator's power
+        P_act = cycle_means(rec, t1 - len(window) * T_cycle, t1, ("power_actuator",))
+        on_actuator = coefficients(case.rho, case.chord, case.f, A_actual * case.chord, Um,
+                                   last["thrust"], P_act["power_actuator"], last["TU"], m)
+        coef.update(eta=on_actuator["eta"], CoT=on_actuator["CoT"])
     gait_means = gait_scalars(rec, t1 - len(window) * T_cycle, t1, case.rho, case.chord, Um,
                               A_actual)
     scalars = {
@@ -223,7 +243,7 @@ def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, 
         "C_T_net": last["C_T_net"], "converged": int(converged), "n_cycles": len(cycles),
         "status_code": 0 if converged else 1,
         "thrust_mean": last["thrust"], "power_mean": last["power"], "drag_mean": last["drag"],
-        "lift_mean": last["lift"], **gait_means,
+        "lift_mean": last["lift"], **gait_means, **(extra or {}),
     }
     inputs = case.as_dict()
     inputs["u0_used"] = u0
@@ -232,6 +252,9 @@ def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, 
                         "U_cycle": np.array([c["U"] for c in cycles]),
                         "C_T_net_cycle": np.array([c["C_T_net"] for c in cycles])}}
     ds = build_dataset("swimmer", inputs, series, scalars, wall_time=wall_time)
+    if "power_actuator" in rec:
+        for name in ("eta", "CoT"):
+            ds[name].attrs["long_name"] += " (with the actuator power, docs/method.md §5)"
     ds.attrs["n_steps"] = int(rec["time"].shape[0])
     ds.attrs["wake_nodes_pushed_out_of_body"] = int(sim.pushed_out)
     ds.attrs["status"] = "converged" if converged else "not converged: cycle limit reached"
