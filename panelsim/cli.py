@@ -18,7 +18,8 @@ import os
 import sys
 
 from .errors import ParameterError, SolverDivergenceError
-from .params import CASE_NUMERICS, NUMERICS_FIELDS, RANGES, check_can_converge, check_value, describe
+from .params import (CASE_NUMERICS, DYNAMICS_FIELDS, NUMERICS_FIELDS, RANGES, check_can_converge,
+                     check_value, describe)
 from .runs.cases import PrescribedCase, SwimmerCase
 
 EXIT_OK, EXIT_BAD_PARAMETER, EXIT_FAILED = 0, 2, 3
@@ -111,6 +112,32 @@ def _add_gait(p, case_cls):
                                              "continuous rates for any gait")
 
 
+DYNAMICS_HELP = ("Body dynamics (docs/method.md §5), off by default: --torsion-stiffness K puts a "
+                 "torsional spring at the pivot whose base the pitch gait drives, "
+                 "I theta'' + D (theta' - theta_b') + K (theta - theta_b) = M; --free-heave frees "
+                 "the pivot's heave, m z'' + D_h z' + K_h z = L (no prescribed heave). SI per "
+                 "metre of span; each step is strongly coupled to the flow.")
+
+
+def _add_dynamics(p, case_cls):
+    """The body-dynamics flags (params.DYNAMICS_FIELDS)."""
+    _add(p, case_cls, "torsion_stiffness", help="torsional spring K at the pivot, N m/rad per m "
+                                                "(default: none, the pitch is the gait's)")
+    _add(p, case_cls, "torsion_damping", help="torsional damper D, N m s/rad per m")
+    _add(p, case_cls, "pitch_inertia", help="pitch moment of inertia about the pivot, kg m^2/m")
+    p.add_argument("--free-heave", action="store_true", dest="free_heave",
+                   help="the heave of the pivot is the body's own (no prescribed heave)")
+    _add(p, case_cls, "heave_mass", help="heave mass m, kg/m (default: a swimmer's body mass; "
+                                         "required for a towed foil)")
+    _add(p, case_cls, "heave_stiffness", help="heave spring K_h, N/m per m")
+    _add(p, case_cls, "heave_damping", help="heave damper D_h, N s/m per m")
+    _add(p, case_cls, "coupling_tolerance", help="strong coupling: residual / the loads' scale")
+
+
+def _dynamics_kwargs(a):
+    return {name: getattr(a, name) for name in DYNAMICS_FIELDS}
+
+
 def _amplitude_kwargs(a):
     """The case's amplitude fields from the flags (see GAIT_HELP); --A-star may be omitted when
     --pitch-deg, --heave or --gait-file says what the motion is."""
@@ -135,7 +162,7 @@ def build_parser():
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("prescribed", help="foil towed at constant speed (any gait and section)",
-                       epilog=GAIT_HELP)
+                       epilog=GAIT_HELP + " " + DYNAMICS_HELP)
     p.add_argument("--A-star", type=_typed("A_star", "float"), default=None, dest="A_star",
                    help=f"peak-to-peak TE amplitude / chord; allowed {describe('A_star')} "
                         "(required unless --pitch-deg, --heave or --gait-file is given)")
@@ -144,6 +171,7 @@ def build_parser():
     _add(p, PrescribedCase, "DC")
     _add(p, PrescribedCase, "n_cycles", "--cycles")
     _add_gait(p, PrescribedCase)
+    _add_dynamics(p, PrescribedCase)
     p.add_argument("--progress", action="store_true")
     _add_numerics(p, PrescribedCase)
 
@@ -160,7 +188,7 @@ def build_parser():
     p.add_argument("-o", "--output", required=True)
 
     p = sub.add_parser("run", help="self-propelled swimmer to steady state (one case)",
-                       epilog=GAIT_HELP)
+                       epilog=GAIT_HELP + " " + DYNAMICS_HELP)
     _add(p, SwimmerCase, "Li", required=True)
     p.add_argument("--A-star", type=_typed("A_star", "float"), default=None, dest="A_star",
                    help=f"peak-to-peak TE amplitude / chord; allowed {describe('A_star')} "
@@ -172,6 +200,7 @@ def build_parser():
                  "acceleration"):
         _add(p, SwimmerCase, name)
     _add_gait(p, SwimmerCase)
+    _add_dynamics(p, SwimmerCase)
     p.add_argument("--snapshots", default=None,
                    help="wake snapshots in one extra cycle after steady state: an integer N "
                         "(N evenly spaced, t/T_cycle = k/N) or comma-separated fractions "
@@ -229,7 +258,8 @@ def main(argv=None):
             from .runs.prescribed import simulate_prescribed
 
             case = PrescribedCase(k=args.k, U=args.U, DC=args.DC, n_cycles=args.n_cycles,
-                                  **_amplitude_kwargs(args), **_numerics_kwargs(args))
+                                  **_amplitude_kwargs(args), **_numerics_kwargs(args),
+                                  **_dynamics_kwargs(args))
             ds = simulate_prescribed(case, progress=args.progress)
         elif args.command == "steady":
             from .runs.prescribed import steady_solve
@@ -258,7 +288,7 @@ def main(argv=None):
                                min_cycles=args.min_cycles, steady_cycles=args.steady_cycles,
                                tolerance=args.tolerance, m_star=args.m_star, S_wp=args.S_wp,
                                acceleration=args.acceleration,
-                               **_numerics_kwargs(args))
+                               **_numerics_kwargs(args), **_dynamics_kwargs(args))
             check_can_converge(case)           # "run" is to steady state
             snaps = _parse_snapshots(args.snapshots)
             ds = simulate(case, progress=args.progress, snapshot_cycle_fractions=snaps)

@@ -7,11 +7,16 @@ pivot, so heave and pitch have no inertial coupling (they couple only through th
   I θ̈ + D (θ̇ − θ̇_b) + K (θ − θ_b) = M_fluid;
 * free heave of the pivot: m z̈ + D_h ż + K_h z = L_fluid.
 
-Time integration: Newmark's average-acceleration rule (β = 1/4, γ = 1/2; Newmark 1959),
-unconditionally stable and second order, with the step's accelerations as the unknowns:
+Time integration: the second-order BDF (Gear 1971) on the first-order form (q, v = q̇), the
+rule the flow already uses for ∂μ/∂t (panelsim.flow.forces.bdf2_time_derivative), with the
+step's accelerations as the unknowns:
 
-    q_n = q_{n-1} + dt q̇_{n-1} + dt² ((1/2 − β) q̈_{n-1} + β q̈_n),
-    q̇_n = q̇_{n-1} + dt ((1 − γ) q̈_{n-1} + γ q̈_n).
+    (3 v_n − 4 v_{n-1} + v_{n-2}) / (2 dt) = q̈_n,   (3 q_n − 4 q_{n-1} + q_{n-2}) / (2 dt) = v_n
+
+(backward Euler on the first step). It is implicit, second order and L-stable. The
+trapezoidal rule (Newmark's average acceleration) is not: with a light body whose inertia is
+mostly the fluid's added mass, which the pressure carries through the BDF2 ∂μ/∂t, its
+undamped Nyquist mode shows as an acceleration that flips sign every step.
 
 Coupling: at every step the accelerations a = (θ̈_n, z̈_n) solve R(a) = 0,
 
@@ -34,8 +39,8 @@ import numpy as np
 from ..errors import SolverDivergenceError
 from ..theory.typical_section import added_heave_mass, added_pitch_inertia
 
-NEWMARK_BETA = 0.25
-NEWMARK_GAMMA = 0.5
+#: d q_n / d v_n and d v_n / d q̈_n of the BDF2 step
+BDF2_GAIN = 2.0 / 3.0
 
 
 @dataclass(frozen=True)
@@ -50,17 +55,25 @@ class Oscillator:
 
 @dataclass
 class DofState:
-    """Position, rate and acceleration of one degree of freedom."""
+    """Position, rate and acceleration of one degree of freedom, and the position and rate of
+    the step before (for the BDF2 step)."""
 
     q: float = 0.0
     v: float = 0.0
     a: float = 0.0
+    q_prev: float | None = None
+    v_prev: float | None = None
 
-    def newmark(self, a_next, dt):
-        """The state at the end of the step if its acceleration is ``a_next`` (Newmark)."""
-        q = self.q + dt * self.v + dt * dt * ((0.5 - NEWMARK_BETA) * self.a + NEWMARK_BETA * a_next)
-        v = self.v + dt * ((1.0 - NEWMARK_GAMMA) * self.a + NEWMARK_GAMMA * a_next)
-        return DofState(q, v, a_next)
+    def advance(self, a_next, dt):
+        """The state at the end of the step if its acceleration is ``a_next`` (BDF2; backward
+        Euler when there is no step before)."""
+        if self.q_prev is None:
+            v = self.v + dt * a_next
+            q = self.q + dt * v
+        else:
+            v = (2.0 * dt * a_next + 4.0 * self.v - self.v_prev) / 3.0
+            q = (2.0 * dt * v + 4.0 * self.q - self.q_prev) / 3.0
+        return DofState(q, v, a_next, self.q, self.v)
 
 
 def residual(osc: Oscillator, state: DofState, base_q, base_v, load):
@@ -70,9 +83,10 @@ def residual(osc: Oscillator, state: DofState, base_q, base_v, load):
 
 
 def jacobian_estimate(osc: Oscillator, dt):
-    """dR/da of the structure under Newmark plus the fluid's added inertia (Broyden's start)."""
-    return (osc.inertia + osc.added_inertia + NEWMARK_GAMMA * dt * osc.damping
-            + NEWMARK_BETA * dt * dt * osc.stiffness)
+    """dR/da of the structure under the BDF2 step plus the fluid's added inertia (Broyden's
+    start)."""
+    g = BDF2_GAIN * dt
+    return osc.inertia + osc.added_inertia + g * osc.damping + g * g * osc.stiffness
 
 
 @dataclass
@@ -96,8 +110,9 @@ def solve_coupled_step(evaluate, a0, J0, tolerance, max_iterations, scale):
     evaluate(a) -> (R, payload): the residuals (array, SI) of the trial accelerations ``a`` and
     whatever the caller keeps of that trial (the flow solution). J0: the first Jacobian (array
     (n, n)). Converged when every |R_i| <= tolerance * scale_i (scale: the size of each
-    equation's terms, so the test is relative). Returns (a, payload, iterations), the payload
-    of the converged trial; raises SolverDivergenceError when it does not converge.
+    equation's terms, so the test is relative). Returns (a, payload, evaluations, J): the
+    payload of the converged trial and the updated Jacobian; raises SolverDivergenceError
+    when it does not converge.
     """
     a = np.array(a0, dtype=float)
     J = np.array(J0, dtype=float)
@@ -116,7 +131,7 @@ def solve_coupled_step(evaluate, a0, J0, tolerance, max_iterations, scale):
         # Broyden's rank-one update: J += (dR - J s) s^T / (s^T s)
         J += np.outer(dR - J @ step, step) / float(step @ step)
         a, R = a_new, R_new
-    return a, payload, n_eval
+    return a, payload, n_eval, J
 
 
 def _prescribed(q, v, a):
@@ -146,8 +161,9 @@ class PassiveBody:
     """
 
     def __init__(self, pitch: Oscillator | None, heave: Oscillator | None, dt, *, rho, chord,
-                 speed_scale, tolerance=1e-10, max_iterations=50, z0=0.0):
+                 speed_scale, tolerance=1e-10, max_iterations=50, z0=0.0, added_coupling=0.0):
         self.pitch, self.heave, self.dt = pitch, heave, dt
+        self.added_coupling = added_coupling    # the fluid's dL/d(theta'') = dM/d(z''), first guess
         self.tolerance, self.max_iterations = tolerance, max_iterations
         # the equations' scales: moment rho U^2 c^2, force rho U^2 c (U: the larger of the
         # speed and f c), so the convergence test is relative to the fluid's loads
@@ -157,7 +173,8 @@ class PassiveBody:
         self.z = DofState(q=z0)
         self.stats = CouplingStats()
         self._started = False
-        self._a_prev = None
+        self._a_prev = None       # the accelerations of the step before the last
+        self._jacobian = None     # Broyden's Jacobian at the end of the last step
 
     def _motion(self, theta: DofState, z: DofState, base):
         return RealisedMotion(z.q, z.v, z.a, theta.q, theta.v, theta.a, float(base.theta),
@@ -166,12 +183,12 @@ class PassiveBody:
     def _trial_states(self, a, base):
         i = 0
         if self.pitch is not None:
-            theta = self.theta.newmark(a[i], self.dt)
+            theta = self.theta.advance(a[i], self.dt)
             i += 1
         else:
             theta = _prescribed(base.theta, base.theta_dot, base.theta_ddot)
         if self.heave is not None:
-            z = self.z.newmark(a[i], self.dt)
+            z = self.z.advance(a[i], self.dt)
         else:
             z = _prescribed(base.h, base.h_dot, base.h_ddot)
         return theta, z
@@ -207,22 +224,26 @@ class PassiveBody:
                 R.append(residual(self.heave, z, 0.0, 0.0, out.loads.fz))
             return np.array(R), (out, motion, theta, z)
 
-        J0 = np.diag([jacobian_estimate(o, self.dt) for o in (self.pitch, self.heave)
-                      if o is not None])
-        a, (out, motion, theta, z), n = solve_coupled_step(
+        if self._jacobian is None:
+            J0 = np.diag([jacobian_estimate(o, self.dt) for o in (self.pitch, self.heave)
+                          if o is not None])
+            if J0.shape == (2, 2):       # the fluid couples pitch and heave (added mass)
+                J0[0, 1] = J0[1, 0] = self.added_coupling
+        else:                        # the last step's: the problem changes little over dt
+            J0 = self._jacobian
+        a, (out, motion, theta, z), n, self._jacobian = solve_coupled_step(
             evaluate, self._initial_guess(), J0, self.tolerance, self.max_iterations, self.scale)
+        self._a_prev = np.array([s.a for s, o in ((self.theta, self.pitch), (self.z, self.heave))
+                                 if o is not None])
         self.theta, self.z = theta, z
         self.stats.iterations.append(n)
         return out, motion
 
     def _initial_guess(self):
-        """The last step's accelerations (a smooth motion changes little over dt)."""
-        a = []
-        if self.pitch is not None:
-            a.append(self.theta.a)
-        if self.heave is not None:
-            a.append(self.z.a)
-        return np.array(a)
+        """The accelerations extrapolated linearly from the last two steps."""
+        a = np.array([s.a for s, o in ((self.theta, self.pitch), (self.z, self.heave))
+                      if o is not None])
+        return a if self._a_prev is None else 2.0 * a - self._a_prev
 
 
 def dynamics_on(case):
@@ -245,8 +266,12 @@ def passive_body(case, dt, pivot, body_mass=None):
         heave = Oscillator(m, case.heave_damping, case.heave_stiffness,
                            added_heave_mass() * rho * c ** 2)
     speed = max(getattr(case, "U", 0.0), case.f * c)
+    # a plate's added mass couples heave and pitch about a pivot off its mid-chord: the kinetic
+    # energy 1/2 m_a (z' - r theta')^2 + 1/2 I_c theta'^2, r = (1/2 - pivot) c, gives the
+    # off-diagonal -m_a r (Newman, Marine Hydrodynamics, 1977, sect. 4.13)
+    coupling = -added_heave_mass() * rho * c ** 2 * (0.5 - pivot) * c
     return PassiveBody(pitch, heave, dt, rho=rho, chord=c, speed_scale=speed,
-                       tolerance=case.coupling_tolerance)
+                       tolerance=case.coupling_tolerance, added_coupling=coupling)
 
 
 def coupled_step(sim, body: PassiveBody, x_le, U, base, pivot):
