@@ -7,7 +7,7 @@ kernels of the school...). Layout and layering: docs/method.md, "Layout".
 from pathlib import Path as _Path
 
 from ._version import __version__
-from .errors import NotConvergedError, ParameterError, SolverDivergenceError
+from .errors import BoundaryLayerError, NotConvergedError, ParameterError, SolverDivergenceError
 from .numba_cache import install as _install_numba_cache
 
 # before any kernel is decorated: Numba's cache folders of panelsim's kernels are named by a
@@ -22,13 +22,15 @@ _LAZY = {
     "simulate": "runs.swimmer",
     "SchoolCase": "school.simulate", "SchoolMember": "school.simulate",
     "simulate_school": "school.simulate",
+    "thwaites": "flow.boundary_layer",
 }
 
 __all__ = [
     "__version__", "ParameterError", "SolverDivergenceError", "NotConvergedError",
+    "BoundaryLayerError",
     "Numerics", "PrescribedCase", "SwimmerCase",
     "simulate_prescribed", "steady_solve", "simulate",
-    "SchoolCase", "SchoolMember", "simulate_school",
+    "SchoolCase", "SchoolMember", "simulate_school", "thwaites",
 ]
 
 

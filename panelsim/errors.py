@@ -18,3 +18,7 @@ class SolverDivergenceError(RuntimeError):
 
 class NotConvergedError(RuntimeError):
     """The run hit its cycle limit before reaching steady state."""
+
+
+class BoundaryLayerError(SolverDivergenceError):
+    """The boundary layer cannot be marched (no stagnation point on the body, ...)."""
