@@ -7,8 +7,8 @@ point) and its displacement effect on the outer flow (no viscous-inviscid coupli
 
 Laminar: Thwaites (1949), theta^2 = 0.45 nu u_e^-6 int_0^s u_e^5 ds, lambda = theta^2 u_e'/nu,
 with Cebeci & Bradshaw's (1977, Momentum Transfer in Boundary Layers; also Moran 1984, An
-Introduction to Theoretical and Computational Aerodynamics) fits to Thwaites' table for l(lambda) = tau_w theta/(mu u_e) and H(lambda) (:func:`thwaites_l_h`),
-valid for -0.1 <= lambda <= 0.25 (at 0.25 they give Thwaites' l = 0.500, H = 2.00). Laminar
+Introduction to Theoretical and Computational Aerodynamics) fits to Thwaites' table for
+l(lambda) = tau_w theta/(mu u_e) and H(lambda) (:func:`thwaites_l_h`), valid for -0.1 <= lambda <= 0.25 (at 0.25 they give Thwaites' l = 0.500, H = 2.00). Laminar
 separation where lambda reaches -0.09. u_e^5 is integrated exactly for u_e linear between points,
 so a stagnation-point start u_e = a s gives theta^2 = 0.075 nu / a at every s (and at s = 0).
 
@@ -22,8 +22,9 @@ Turbulent: Head's (1958) entrainment method,
     F = 0.0306 (H1 - 3)^-0.6169,  H1(H) as fitted by Cebeci & Bradshaw (1977),
 with Ludwieg & Tillmann's (1949) c_f = 0.246 10^(-0.678 H) Re_theta^-0.268, started at the
 transition point with theta continuous and H = 1.4, and ended at turbulent separation where H
-reaches 2.4 (Cebeci & Bradshaw: separation "for H between 1.8 and 2.4"; near separation Head's H
-grows so fast that the position hardly depends on the value within that range).
+reaches 2.4, the upper end of Cebeci & Bradshaw's 1.8-2.4 (Head's H grows fast there: in
+u_e = 1 - s/2 tripped at s = 0.01, Re 1e6, separation moves 0.886 -> 0.917 from H 2.4 to 3.0, but
+0.711 at 1.8; the friction force changes by < 0.5 % between 1.8 and 3.0, as c_f is small there).
 """
 from __future__ import annotations
 
