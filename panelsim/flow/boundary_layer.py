@@ -8,8 +8,9 @@ point) and its displacement effect on the outer flow (no viscous-inviscid coupli
 Laminar: Thwaites (1949), theta^2 = 0.45 nu u_e^-6 int_0^s u_e^5 ds, lambda = theta^2 u_e'/nu,
 with Cebeci & Bradshaw's (1977, Momentum Transfer in Boundary Layers; also Moran 1984, An
 Introduction to Theoretical and Computational Aerodynamics) fits to Thwaites' table for
-l(lambda) = tau_w theta/(mu u_e) and H(lambda) (:func:`thwaites_l_h`), valid for -0.1 <= lambda <= 0.25 (at 0.25 they give Thwaites' l = 0.500, H = 2.00). Laminar
-separation where lambda reaches -0.09. u_e^5 is integrated exactly for u_e linear between points,
+l(lambda) = tau_w theta/(mu u_e) and H(lambda) (:func:`thwaites_l_h`), valid for
+-0.1 <= lambda <= 0.25 (at 0.25 they give Thwaites' l = 0.500, H = 2.00). Laminar separation
+where lambda reaches -0.09. u_e^5 is integrated exactly for u_e linear between points,
 so a stagnation-point start u_e = a s gives theta^2 = 0.075 nu / a at every s (and at s = 0).
 
 Transition: Michel (1951), as given by Cebeci & Bradshaw (1977):
