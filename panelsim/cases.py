@@ -231,26 +231,54 @@ def case_hash(case: SwimmerCase | Mapping) -> str:
     return hashlib.sha256(_canonical(d).encode()).hexdigest()
 
 
+def _same(a, b) -> bool:
+    """Equal, or equal floats to 1e-12 (a value read back from netCDF or JSON)."""
+    if a == b:
+        return True
+    return (isinstance(a, (int, float)) and isinstance(b, (int, float))
+            and not isinstance(a, bool) and not isinstance(b, bool)
+            and math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0))
+
+
 def _differences(expected: Mapping, found: Mapping) -> list[str]:
-    """Keys whose values differ. A key missing from ``found`` counts only if the expected value
-    is not the field's default (files written before a field existed ran at its default)."""
+    """Inputs that differ between two case identities (``as_dict()``), compared both ways: a key
+    on one side only is a difference too, except a later field (LATER_FIELDS: gait, section,
+    acceleration, ...) at its seed default, which ``as_dict`` leaves out by design."""
+    from .params import LATER_FIELDS
     out = []
-    for k, v in expected.items():
-        if k in found:
-            if found[k] != v and not (isinstance(v, float) and isinstance(found[k], (int, float))
-                                      and math.isclose(found[k], v, rel_tol=1e-12, abs_tol=0.0)):
-                out.append(f"{k}={found[k]!r} (expected {v!r})")
-        elif k not in _FIELDS or _FIELDS[k].default != v:
-            out.append(f"{k} missing (expected {v!r})")
+    for k in sorted(set(expected) | set(found), key=str):
+        if k in expected and k in found:
+            if not _same(found[k], expected[k]):
+                out.append(f"{k}={found[k]!r} (expected {expected[k]!r})")
+        elif k in expected:
+            if not (k in LATER_FIELDS and _same(expected[k], LATER_FIELDS[k])):
+                out.append(f"{k} missing (expected {expected[k]!r})")
+        elif not (k in LATER_FIELDS and _same(found[k], LATER_FIELDS[k])):
+            out.append(f"{k}={found[k]!r} (expected none)")
+    return out
+
+
+def _coordinate_differences(coords: Mapping, expected: SwimmerCase) -> list[str]:
+    """The file's own input coordinates (Li, A_star, DC, f, N, ...: what gather puts in sweep.nc)
+    against the expected case: attributes can be copied from another file, coordinates are the
+    run's."""
+    out = []
+    for k, v in coords.items():
+        if k in _FIELDS and not _same(v, getattr(expected, k)):
+            out.append(f"coordinate {k}={v!r} (expected {getattr(expected, k)!r})")
     return out
 
 
 def check_case_file(path, cid: str, expected: SwimmerCase) -> dict:
     """Check that the file at ``path`` is readable and holds case ``expected`` (id ``cid``).
 
-    The file's ``case_hash`` attribute must equal :func:`case_hash` of ``expected``; files without
-    one are compared by their ``case_json``. Returns the file's global attributes; raises
-    :class:`CaseFileError` with one line naming the file and the first differences.
+    Three checks, each must pass: the file's own 0-d input coordinates (Li, A_star, DC, f, N,
+    N_step, m_star, ...) equal the expected case's; its ``case_id`` attribute, when present, is
+    ``cid``; its identity is the expected one -- the ``case_json`` attribute compared key by key
+    both ways (an extra or a missing input is a difference), or, in a file without ``case_json``,
+    the ``case_hash`` attribute equal to :func:`case_hash` of ``expected``. Returns the file's
+    global attributes; raises :class:`CaseFileError` with one line naming the file and the first
+    differences.
     """
     import xarray as xr
     try:
@@ -259,20 +287,29 @@ def check_case_file(path, cid: str, expected: SwimmerCase) -> dict:
             for name in ("status_code", "converged"):
                 if name in ds:
                     ds[name].values  # noqa: B018 -- reads the data: a truncated file fails here
+            coords = {k: c.values[()].item() for k, c in ds.coords.items()
+                      if c.ndim == 0 and c.dtype.kind in "iuf"}
     except Exception as e:  # noqa: BLE001 -- any failure to read means "unreadable"
         raise CaseFileError(f"{path}: unreadable case file ({type(e).__name__}: "
                             f"{str(e).splitlines()[0] if str(e) else ''})") from None
     want = case_hash(expected)
-    if attrs.get("case_hash") == want:
-        return attrs
-    try:
-        found = json.loads(attrs.get("case_json", ""))
-    except (TypeError, ValueError):
+    diff = _coordinate_differences(coords, expected)
+    if "case_json" in attrs:
+        try:
+            found = json.loads(attrs["case_json"])
+        except (TypeError, ValueError):
+            found = None
+        if not isinstance(found, dict):
+            raise CaseFileError(f"{path}: case file has an unreadable case_json attribute "
+                                f"(expected case {cid})")
+        diff += _differences(expected.as_dict(), found)
+    elif attrs.get("case_hash") is None:
         raise CaseFileError(f"{path}: case file has no readable case_hash or case_json "
-                            f"attribute (expected case {cid})") from None
-    diff = _differences(expected.as_dict(), found)
+                            f"attribute (expected case {cid})")
+    elif attrs["case_hash"] != want:
+        diff.append("case_hash differs")
     if diff or attrs.get("case_id", cid) != cid:
         what = ", ".join(diff[:4]) + (f" and {len(diff) - 4} more" if len(diff) > 4 else "")
         raise CaseFileError(f"{path}: case file does not match case {cid} and the config "
-                            f"(case_id={attrs.get('case_id', '?')}; {what or 'case_hash differs'})")
+                            f"(case_id={attrs.get('case_id', '?')}; {what or 'case_id differs'})")
     return attrs

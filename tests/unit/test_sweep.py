@@ -265,17 +265,51 @@ def test_case_file_is_checked_against_its_id_and_the_config(tmp_path):
     assert len(list((tmp_path / "rejected").iterdir())) == 1
 
 
-def test_files_without_a_new_field_match_when_it_is_at_its_default(tmp_path):
-    """A file written before a SwimmerCase field existed ran at that field's default."""
+def test_case_json_is_compared_both_ways(tmp_path):
+    """Issue 20 §2: an input missing from the file, or one the file has and the case has not, is
+    a mismatch -- except a later field (LATER_FIELDS) at its seed default, which as_dict leaves
+    out by design (a file that writes it out is the same case)."""
     import xarray as xr
     case = SwimmerCase(Li=0.4, A_star=0.7, DC=0.5, N=40, N_step=40)
+
+    def file_with(d, name):
+        p = tmp_path / name
+        xr.Dataset(attrs={"case_json": json.dumps(d)}).to_netcdf(p)
+        return p
+
+    check_case_file(file_with(case.as_dict(), "same.nc"), "x", case)
+    check_case_file(file_with({**case.as_dict(), "heave": 0.0, "acceleration": "none"},
+                              "defaults_written.nc"), "x", case)
     d = case.as_dict()
     d.pop("collocation_inset")
-    p = tmp_path / "old.nc"
-    xr.Dataset(attrs={"case_json": json.dumps(d)}).to_netcdf(p)
-    check_case_file(p, "x", case)
-    with pytest.raises(CaseFileError, match="collocation_inset"):
-        check_case_file(p, "x", dataclasses.replace(case, collocation_inset=0.2))
+    with pytest.raises(CaseFileError, match="collocation_inset missing"):
+        check_case_file(file_with(d, "missing.nc"), "x", case)
+    # another gait's file (a heave case) over a pitching case: the extra input is a difference
+    with pytest.raises(CaseFileError, match=r"heave=0\.05 \(expected none\)"):
+        check_case_file(file_with({**case.as_dict(), "heave": 0.05}, "extra.nc"), "x", case)
+    with pytest.raises(CaseFileError, match="bogus"):
+        check_case_file(file_with({**case.as_dict(), "bogus": 1}, "unknown.nc"), "x", case)
+
+
+def test_case_file_coordinates_are_compared_with_the_case(tmp_path):
+    """Issue 20 §2: a DC 0.5 file carrying DC 0.7's case_hash, case_id and case_json is refused
+    by its own coordinates (the values gather puts into sweep.nc)."""
+    import xarray as xr
+    num = {"N": 20, "N_step": 20, "tolerance": 0.01}
+    want = swimmer_case(dict(Li=0.4, f=1.0, DC=0.7, A_star=0.7, N=20, N_step=20), num)
+    run = swimmer_case(dict(Li=0.4, f=1.0, DC=0.5, A_star=0.7, N=20, N_step=20), num)
+    cid = "Li0.400_f1.00_DC0.70_A0.70_N20_S20"
+    p = tmp_path / f"{cid}.nc"
+    ds = xr.Dataset({"status_code": ((), 0)},
+                    coords={k: getattr(run, k) for k in ("Li", "A_star", "DC", "f", "N", "N_step")})
+    ds.attrs.update(case_json=json.dumps(want.as_dict(), sort_keys=True), case_id=cid,
+                    case_hash=case_hash(want))
+    ds.to_netcdf(p)
+    with pytest.raises(CaseFileError, match=r"coordinate DC=0\.5 \(expected 0\.7\)") as exc:
+        check_case_file(p, cid, want)
+    assert "\n" not in str(exc.value)
+    ds.assign_coords(DC=0.7).to_netcdf(tmp_path / "right.nc")
+    check_case_file(tmp_path / "right.nc", cid, want)
 
 
 def test_command_line_numerics_win_over_the_preset(raw_config):
