@@ -14,8 +14,11 @@ import numpy as np
 
 from .cases import CaseFileError, check_case_file, parse_case_id, swimmer_case
 
-__all__ = ["COORD_KEYS", "GAIT_COORD_KEYS", "check_case_files", "read_case_scalars", "gather",
+__all__ = ["COORD_KEYS", "GAIT_COORD_KEYS", "REJECTIONS_LOG", "check_case_files", "read_case_scalars", "gather",
            "status_summary", "run_statistics"]
+
+#: file in the rejected folder, one line per rejected case file (check_case_files appends to it)
+REJECTIONS_LOG = "rejections.log"
 
 #: inputs kept as (case,) coordinates of the gathered dataset
 COORD_KEYS = ("Li", "A_star", "DC", "f", "N", "N_step", "m_star", "S_wp", "chord", "thickness",
@@ -41,7 +44,10 @@ def check_case_files(paths: Iterable, case_ids: Iterable[str], rows: Mapping[str
 
     ``rows`` maps a case id to its inputs (Li, A_star, DC, f, N, N_step), ``numerics`` are the
     config's. A bad file (unreadable, truncated, or another case's) is moved into
-    ``rejected_dir`` when given, so that Snakemake sees it missing and re-simulates the case.
+    ``rejected_dir`` when given, as ``<case>.<timestamp>.rejected.nc``, so that Snakemake sees it
+    missing and re-simulates the case, and its line is appended to
+    ``rejected_dir/REJECTIONS_LOG`` (the workflow's gather reads that file as an input, so an
+    existing sweep.nc is out of date after a rejection, whatever target is named).
     """
     import os
     import time
@@ -53,9 +59,13 @@ def check_case_files(paths: Iterable, case_ids: Iterable[str], rows: Mapping[str
             line = str(e)
             if rejected_dir is not None and os.path.exists(path):
                 os.makedirs(rejected_dir, exist_ok=True)
-                dest = os.path.join(rejected_dir, f"{Path(path).name}.{time.strftime('%Y%m%dT%H%M%S')}")
+                stem = Path(path).name.removesuffix(".nc")
+                dest = os.path.join(rejected_dir,
+                                    f"{stem}.{time.strftime('%Y%m%dT%H%M%S')}.rejected.nc")
                 os.replace(path, dest)
                 line += f" -- moved to {dest}"
+                with open(os.path.join(rejected_dir, REJECTIONS_LOG), "a") as fh:
+                    fh.write(f"{time.strftime('%Y-%m-%dT%H:%M:%S')} {line}\n")
             errors.append(line)
     return errors
 

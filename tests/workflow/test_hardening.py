@@ -119,7 +119,41 @@ def test_truncated_case_file_is_rejected_and_resimulated(run):
     assert r.returncode == 0, r.stderr[-3000:]
     with xr.open_dataset(sweep) as sw:
         assert np.isfinite(float(sw["U_mean"].sel(case=VICTIM)))
-    assert len(list((cases / "rejected").iterdir())) == 2    # both bad files kept for a look
+    # both bad files kept for a look, and named in the rejections log
+    assert len(list((cases / "rejected").glob("*.rejected.nc"))) == 2
+    assert len((cases / "rejected" / "rejections.log").read_text().splitlines()) == 2
+
+
+def test_rejected_case_is_remade_by_a_targeted_run(run):
+    """Issue 20 §2: another gait's file without a case_hash (a heave case's case_json over a
+    pitching case) is rejected (keys compared both ways), and the next run of the *targeted*
+    command `snakemake -j2 res/sweep.nc` re-makes the case -- not "Nothing to be done"."""
+    import json
+    wd, cfg = run
+    cases, sweep = wd / "res" / "cases", wd / "res" / "sweep.nc"
+    target = cases / f"{VICTIM}.nc"
+    with xr.open_dataset(target) as ds:
+        forged = ds.load()
+    forged.attrs["case_json"] = json.dumps({**json.loads(forged.attrs["case_json"]),
+                                            "heave": 0.05})
+    del forged.attrs["case_hash"]
+    forged["U_mean"] = forged["U_mean"] * 0 + 123.0
+    forged.to_netcdf(target)
+    r = snakemake(wd, "-j2", "res/sweep.nc", "--configfile", cfg, env=fake_env())
+    assert r.returncode != 0
+    log = (wd / "res" / "logs" / "check_cases.log").read_text()
+    errors = [line for line in log.splitlines() if " ERROR " in line and VICTIM in line]
+    assert len(errors) == 1 and "heave=0.05 (expected none)" in errors[0], log + r.stderr[-3000:]
+    assert "whatever its target" in log
+    r = snakemake(wd, "-n", "res/sweep.nc", "--configfile", cfg, env=fake_env())
+    assert job_counts(r.stdout) == {"simulate": 1, "check_cases": 1, "gather": 1}, r.stdout
+    r = snakemake(wd, "-j2", "res/sweep.nc", "--configfile", cfg, env=fake_env())
+    assert r.returncode == 0, r.stderr[-3000:]
+    with xr.open_dataset(sweep) as sw:
+        assert float(sw["U_mean"].sel(case=VICTIM)) != 123.0
+        assert "heave" not in sw.coords
+    r = snakemake(wd, "-n", "res/sweep.nc", "--configfile", cfg, env=fake_env())
+    assert "Nothing to be done" in r.stdout + r.stderr
 
 
 def test_numerics_override_on_the_command_line(workdir):

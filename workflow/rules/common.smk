@@ -46,6 +46,16 @@ WARMUP_FLAG = f"{RESULTS}/cases/.numba_warmup.done"
 CHECKED_FLAG = f"{RESULTS}/cases/.checked"
 # case files that failed the check are moved here, so that the next run re-simulates them
 REJECTED_DIR = f"{RESULTS}/cases/rejected"
+# one line per rejected file (panelsim.gather.check_case_files); an input of gather once it exists
+REJECTIONS = f"{REJECTED_DIR}/rejections.log"
+
+
+def rejections_input(wildcards=None):
+    """The rejections log, when there is one. After a rejection the case is missing, but Snakemake
+    re-makes a missing input only for a job that has to run anyway: an existing sweep.nc named as
+    the target would be "up to date" and the case never re-made. A new or longer rejections log
+    (a changed input) makes gather, and so the missing case, run whatever target is named."""
+    return [REJECTIONS] if os.path.exists(REJECTIONS) else []
 
 
 wildcard_constraints:

@@ -4,7 +4,9 @@
 rule check_cases:
     """Every case file against its case id and the config (case_hash, docs/method.md §2.13),
     before gather runs -- so a bad file fails here, sweep.nc is left as it was, and the bad file
-    is moved to cases/rejected/: the next run re-simulates that case."""
+    is moved to cases/rejected/<case>.<timestamp>.rejected.nc and named in
+    cases/rejected/rejections.log, an input of gather: the next run, whatever its target,
+    re-simulates that case and gathers again."""
     input:
         all_case_files,
     output:
@@ -28,6 +30,7 @@ rule gather:
     input:
         cases=all_case_files,
         checked=CHECKED_FLAG,
+        rejections=rejections_input,
     output:
         SWEEP,
     log:

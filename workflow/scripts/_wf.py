@@ -74,6 +74,6 @@ def check_case_files_or_exit(log, sm, paths):
     if errors:
         for line in errors:
             log.error("%s", line)
-        log.error("%d case file(s) rejected; run the same snakemake command again to re-simulate "
-                  "them", len(errors))
+        log.error("%d case file(s) rejected; run snakemake again (the same command, whatever its "
+                  "target) to re-simulate them", len(errors))
         sys.exit(1)

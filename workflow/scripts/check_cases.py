@@ -1,8 +1,9 @@
 """Snakemake script: every case file against its case id and the config -> the flag file.
 
 A bad file (unreadable, truncated, or holding another case) gives one line naming it in the log,
-is moved to cases/rejected/ and fails the job: gather does not run, sweep.nc stays as it was, and
-re-running the same command re-simulates those cases (docs/method.md §2.13).
+is moved to cases/rejected/<case>.<timestamp>.rejected.nc and fails the job: gather does not run,
+sweep.nc keeps its content but is marked out of date, and the next run, whatever its target,
+re-simulates those cases (docs/method.md §2.13).
 """
 import sys
 from pathlib import Path
