@@ -23,6 +23,16 @@ min_version("8.0")
 configfile: os.path.join(workflow.basedir, "config.yaml")
 
 
+def seed_folders():
+    """The seed study's folders (config.yaml beside this file): no other study writes there."""
+    import yaml
+
+    from panelsim.config import seed_results_dirs
+
+    with open(os.path.join(workflow.basedir, "config.yaml")) as fh:
+        return seed_results_dirs(yaml.safe_load(fh))
+
+
 # a config with a `school` block is the school example study (workflow/rules/school.smk): it
 # has its own schema and rules, and none of the seed study's
 SCHOOL_STUDY = "school" in (workflow.config_settings.overwrite_config or {})

@@ -14,6 +14,7 @@ converge: ``min_cycles`` and ``steady_cycles`` at most ``max_cycles``). Each sta
 from __future__ import annotations
 
 import copy
+import os
 from collections.abc import Iterable, Mapping
 from importlib import resources
 
@@ -22,7 +23,9 @@ from .errors import ParameterError
 from .params import RANGES, describe_range
 
 __all__ = ["ConfigError", "SCHEMA_RESOURCE", "load_schema", "validate_schema", "apply_preset",
-           "coerce_overrides", "check_ranges", "check_cycles", "effective_config"]
+           "coerce_overrides", "check_ranges", "check_cycles", "effective_config",
+           "seed_results_dirs", "check_study_folders", "check_study_blocks", "GENERIC_X",
+           "school_study_config"]
 
 #: the config schema, package data of panelsim (works from a non-editable install)
 SCHEMA_RESOURCE = ("panelsim", "data/config.schema.yaml")
@@ -92,10 +95,18 @@ def _validator(schema, set_default):
     return cls(schema)
 
 
-def validate_schema(config: dict, schema: dict | None = None, set_default=True) -> dict:
+def _short(value, limit=60) -> str:
+    """repr of a config value, cut to one short line (a whole block must not fill the screen)."""
+    text = " ".join(repr(value).split())
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def validate_schema(config: dict, schema: dict | None = None, set_default=True,
+                    what="workflow config") -> dict:
     """Validate ``config`` in place against the JSON Schema (filling defaults); raise ConfigError.
 
-    The message names the offending key (dotted path) and what the schema allows there.
+    The message is one line: for each of the first errors the offending key (dotted path), its
+    value (cut short) and what the schema allows there. ``what`` names the config in it.
     """
     schema = schema if schema is not None else load_schema()
     errors = sorted(_validator(schema, set_default).iter_errors(config),
@@ -109,12 +120,19 @@ def validate_schema(config: dict, schema: dict | None = None, set_default=True) 
                 allowed = ", ".join(e.schema.get("properties", {}))
                 msgs.append(f"config key {key}: unknown key(s) {', '.join(map(repr, extra))}; "
                             f"allowed keys: {allowed}")
+            elif e.validator == "required":
+                missing = [k for k in e.validator_value if k not in e.instance]
+                msgs.append(f"config key {key}: missing key(s) {', '.join(map(repr, missing))}; "
+                            f"required: {', '.join(e.validator_value)}")
             else:
-                allowed = _allowed_from_schema(e.schema)
-                msgs.append(f"config key {key}: {e.message}"
-                            + (f"; allowed: {allowed}" if allowed else ""))
+                allowed = _allowed_from_schema(e.schema) or f"{e.validator} {e.validator_value!r}"
+                # jsonschema's own message quotes the whole value (a block: many lines)
+                allowed = " ".join(str(allowed).split())
+                msgs.append(f"config key {key}: value {_short(e.instance)} not allowed; allowed: "
+                            + (allowed if len(allowed) <= 200 else allowed[:197] + "..."))
+        msgs = list(dict.fromkeys(msgs))   # a preset's key and the merged key: one line each
         more = f" (and {len(errors) - 5} more)" if len(errors) > 5 else ""
-        raise ConfigError("invalid workflow config: " + " | ".join(msgs) + more)
+        raise ConfigError(f"invalid {what}: " + " | ".join(msgs) + more)
     return config
 
 
@@ -251,8 +269,57 @@ def check_ranges(config: dict) -> None:
                           f"allowed: {e.allowed}") from None
 
 
+def seed_results_dirs(seed_config: Mapping) -> list[str]:
+    """The folders the seed study writes (config.yaml): its ``results_dir`` (default ``results``),
+    each preset's, and the figure folders. No other study may write there."""
+    seed_config = seed_config or {}
+    dirs = [seed_config.get("results_dir", "results")]
+    dirs += [(seed_config.get("figures") or {}).get("output_dir", "figures")]
+    for preset in (seed_config.get("presets") or {}).values():
+        if isinstance(preset, Mapping):
+            dirs += [preset.get("results_dir"), (preset.get("figures") or {}).get("output_dir")]
+    return list(dict.fromkeys(os.path.normpath(d) for d in dirs if isinstance(d, str) and d))
+
+
+def check_study_folders(eff: Mapping, seed_dirs: Iterable[str], where="results_dir") -> None:
+    """A study other than the seed names its own folder, none of the seed's (raise ConfigError).
+
+    ``eff`` is the config after its preset and before the schema's defaults (a generic study
+    without ``results_dir`` would inherit the seed's ``results``).
+    """
+    seed_dirs = [os.path.normpath(d) for d in seed_dirs]
+    own = "a folder of this study's own, not one of the seed study's (" + ", ".join(seed_dirs) + ")"
+    if eff.get("results_dir") is None:
+        raise ConfigError(f"config key {where}: missing; allowed: {own}, e.g. results/<study>")
+    if os.path.normpath(str(eff["results_dir"])) in seed_dirs:
+        raise ConfigError(f"config key {where}: value {eff['results_dir']!r} not allowed; "
+                          f"allowed: {own}")
+    out = (eff.get("generic_figures") or {}).get("output_dir")
+    if out is not None and os.path.normpath(str(out)) in seed_dirs:
+        raise ConfigError(f"config key generic_figures.output_dir: value {out!r} not allowed; "
+                          f"allowed: {own}")
+
+
+#: what generic_figures.cot_vs_speed.x may name: the results every case file has
+GENERIC_X = ("U_mean", "St", "k", "C_T", "C_P", "C_T_burst", "C_P_burst", "eta", "CoT")
+
+
+def check_study_blocks(eff: Mapping) -> None:
+    """The figure blocks belong to one study each: ``figures`` to the seed (its figures), and
+    ``generic_figures`` to a generic study. A block of the other study would be ignored, so it
+    is refused (raise ConfigError)."""
+    study = eff.get("study", "seed")
+    if study == "generic" and eff.get("figures"):
+        raise ConfigError("config key figures: not allowed with study: generic (the seed's "
+                          "figures); allowed: generic_figures")
+    if study != "generic" and eff.get("generic_figures"):
+        raise ConfigError(f"config key generic_figures: not allowed with study: {study}; "
+                          "allowed: figures (or study: generic)")
+
+
 def effective_config(config: dict, schema: dict | None = None,
-                     overrides: Mapping | None = None) -> dict:
+                     overrides: Mapping | None = None, seed_dirs: Iterable[str] | None = None
+                     ) -> dict:
     """Validate the raw config, apply its preset, fill defaults, check ranges. Raise ConfigError.
 
     ``overrides`` are the command line's values (Snakemake's ``--config``, already merged into
@@ -267,9 +334,55 @@ def effective_config(config: dict, schema: dict | None = None,
     over = {k: v for k, v in over.items() if k not in ("preset", "presets")}
     if over and eff["preset"] != "full":
         eff = _merge(eff, over)
+    check_study_blocks(eff)
+    if eff.get("study") == "generic" and seed_dirs is not None:
+        check_study_folders(eff, seed_dirs)
     validate_schema(eff, schema, set_default=True)
     check_ranges(eff)
     if not case_table(eff):   # builds every SwimmerCase: any remaining ParameterError surfaces
         raise ConfigError("config key sweeps: no cases; allowed: at least one block with values")
     return eff
 
+
+
+def _command_line_values(node):
+    """Strings read as YAML scalars, recursively: Snakemake's ``--config school='{N: 40}'`` gives
+    ``{'N': '40'}`` (and ``--config school=null`` the string ``'null'``)."""
+    if isinstance(node, dict):
+        return {k: _command_line_values(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_command_line_values(v) for v in node]
+    if node == "null":
+        return None
+    return _scalar(node)
+
+
+def school_study_config(raw: Mapping, schema: Mapping, seed_dirs: Iterable[str] = ()) -> dict:
+    """The school study's block (``raw['school']``), checked against its schema with the quick
+    preset merged over it (nested blocks key by key); raise ConfigError with one line naming the
+    key, its value and what is allowed. Its ``results_dir`` may not be one of ``seed_dirs``.
+    String values are read as YAML scalars (the command line's ``--config school='{N: 40}'``).
+    """
+    block = _command_line_values(raw.get("school"))
+    if not isinstance(block, Mapping):
+        raise ConfigError(f"config key school: value {_short(block)} not allowed; allowed: a "
+                          "mapping of the school study's settings (see studies/school.yaml)")
+    what = "school study config"
+    cfg = {"school": copy.deepcopy(dict(block))}
+    validate_schema(cfg, dict(schema), what=what)
+    s = cfg["school"]
+    if s.get("preset") == "quick":
+        for key, value in (s.get("quick") or {}).items():
+            if isinstance(value, dict):
+                s[key] = {**s.get(key, {}), **value}
+            else:
+                s[key] = value
+    s.pop("quick", None)
+    validate_schema({"school": s}, dict(schema), what=what)
+    seed_dirs = [os.path.normpath(d) for d in seed_dirs]
+    for key in ("results_dir", "figures_dir"):
+        if os.path.normpath(s[key]) in seed_dirs:
+            raise ConfigError(f"config key school.{key}: value {s[key]!r} not allowed; allowed: "
+                              "a folder of this study's own, not one of the seed study's ("
+                              + ", ".join(seed_dirs) + ")")
+    return s

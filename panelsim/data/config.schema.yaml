@@ -426,6 +426,9 @@ $defs:
             description: overrides of numerics for the snapshot runs
 
   # ---- figures of a generic study (workflow/rules/generic.smk) ----
+  generic_input:
+    type: string
+    enum: [Li, A_star, DC, f, N, N_step, heave, phase_deg, pitch_deg, pivot, section, envelope_power]
   generic_figures:
     type: object
     additionalProperties: false
@@ -441,8 +444,13 @@ $defs:
         additionalProperties: false
         description: "CoT against the mean speed: one line per value of `line`, markers and line styles by two more inputs"
         properties:
-          line: {type: string, default: phase_deg, description: "input whose values get a line (and a colour) each"}
-          marker: {type: string, default: heave, description: "input whose values get a marker each"}
-          linestyle: {type: string, default: DC, description: "input whose values get a line style each"}
-          x: {type: string, default: U_mean, description: "gathered variable on the x axis"}
+          # inputs: panelsim.cases.SWEEP_KEYS; x: panelsim.config.GENERIC_X (a test keeps them equal)
+          line: {$ref: "#/$defs/generic_input", default: phase_deg, description: "input whose values get a line (and a colour) each"}
+          marker: {$ref: "#/$defs/generic_input", default: heave, description: "input whose values get a marker each"}
+          linestyle: {$ref: "#/$defs/generic_input", default: DC, description: "input whose values get a line style each"}
+          x:
+            type: string
+            enum: [U_mean, St, k, C_T, C_P, C_T_burst, C_P_burst, eta, CoT]
+            default: U_mean
+            description: "gathered result on the x axis"
           title: {type: string}

@@ -262,7 +262,11 @@ def test_case_file_is_checked_against_its_id_and_the_config(tmp_path):
     # check_case_files moves bad files aside (so Snakemake re-simulates them) and says where
     errors = check_case_files([trunc], [a], rows, num, rejected_dir=tmp_path / "rejected")
     assert len(errors) == 1 and "moved to" in errors[0] and not trunc.exists()
-    assert len(list((tmp_path / "rejected").iterdir())) == 1
+    # as <case>.<timestamp>.rejected.nc, named in the rejections log (an input of gather)
+    moved = list((tmp_path / "rejected").glob(f"{a}.*.rejected.nc"))
+    assert len(moved) == 1 and str(moved[0]) in errors[0]
+    logged = (tmp_path / "rejected" / "rejections.log").read_text().splitlines()
+    assert len(logged) == 1 and logged[0].endswith(errors[0])     # timestamp, then the line
 
 
 def test_case_json_is_compared_both_ways(tmp_path):

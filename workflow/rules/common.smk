@@ -21,10 +21,13 @@ WARMUP_SCRIPT = os.path.join(workflow.basedir, "workflow", "scripts", "warmup.py
 # A study other than the seed's (`study: generic`, e.g. config/heave_pitch.yaml) describes itself
 # completely: its --configfile replaces config.yaml (the seed's sweep) instead of being merged over
 # it, which is Snakemake's default.
+# It must also name its own results_dir: none of the seed's folders (config.yaml's results_dir,
+# its presets' and figure folders), which hold the seed's committed results.
 _overrides = dict(workflow.config_settings.overwrite_config or {})
 _raw_config = dict(_overrides) if _overrides.get("study") == "generic" else dict(config)
 try:
-    _effective = _config.effective_config(_raw_config, overrides=_overrides)
+    _effective = _config.effective_config(_raw_config, overrides=_overrides,
+                                          seed_dirs=seed_folders())
 except _cases.ConfigError as _e:
     raise WorkflowError(str(_e)) from None
 config.clear()

@@ -4,30 +4,25 @@
 # One job per (DC, phase lag) -> {SCHOOL_RESULTS}/cases/DC{DC}_lag{lag}.json (+ .nc), one lone
 # swimmer per DC (CoT ratios, the towing speed of the thrust map), the follower's thrust at fixed
 # gaps per (DC, lag), the impingement check per resolution, a gathered CSV table and the figures.
-import copy
 from importlib import resources
 
-from snakemake.utils import validate
+import yaml
+
+from panelsim.config import ConfigError, school_study_config
 
 # package data, as the seed study's schema: a non-editable install has no workflow folder
-SCHOOL_SCHEMA = str(resources.files("panelsim").joinpath("data", "school.schema.yaml"))
+SCHOOL_SCHEMA = resources.files("panelsim").joinpath("data", "school.schema.yaml")
 
 
 def _school_config(raw):
-    """The study's block, checked against its schema (one line naming the key), with the quick
-    preset merged over it (nested blocks key by key)."""
-    cfg = {"school": copy.deepcopy(dict(raw["school"]))}
-    validate(cfg, SCHOOL_SCHEMA)
-    s = cfg["school"]
-    if s.get("preset") == "quick":
-        for key, value in (s.get("quick") or {}).items():
-            if isinstance(value, dict):
-                s[key] = {**s.get(key, {}), **value}
-            else:
-                s[key] = value
-    s.pop("quick", None)
-    validate({"school": s}, SCHOOL_SCHEMA)
-    return s
+    """The study's block, checked against its schema (one line naming the key, its value and
+    what is allowed), with the quick preset merged over it (panelsim.config.school_study_config);
+    its folders are not the seed study's."""
+    try:
+        return school_study_config(raw, yaml.safe_load(SCHOOL_SCHEMA.read_text()),
+                                   seed_dirs=seed_folders())
+    except ConfigError as e:
+        raise WorkflowError(str(e)) from None
 
 
 SCHOOL = _school_config(config)

@@ -26,9 +26,19 @@ STYLES = ["-", "--", ":", "-."]
 
 
 def values(name):
+    """The input's value per case. The names were checked before any job (the config schema
+    allows the sweep keys only); a gait key sweep.nc lacks is at the seed's value in every case
+    (gather writes the gait coordinates only when some case leaves the seed's gait)."""
     if name in ds.coords or name in ds:
-        return np.asarray(ds[name].values)
-    raise KeyError(f"sweep.nc has no input {name!r} (generic_figures.cot_vs_speed)")
+        arr = np.asarray(ds[name].values)
+    else:
+        from panelsim.params import GAIT_FIELDS
+        arr = np.array([GAIT_FIELDS[name]] * ds.sizes["case"])
+    if arr.dtype.kind == "f" and np.isnan(arr).any():   # pitch_deg None: theta0 from A*
+        arr = np.array(["from A*" if np.isnan(v) else f"{v:g}" for v in arr], dtype=object)
+    elif arr.dtype == object and any(v is None for v in arr):
+        arr = np.array(["from A*" if v is None else v for v in arr], dtype=object)
+    return arr
 
 
 def text(name, v):
