@@ -103,6 +103,7 @@ else:
 
 
     onstart:
+        refuse_if_jobs_alive()
         record_lock_owner()
 
 

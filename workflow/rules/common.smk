@@ -97,6 +97,31 @@ _restore_warmup_flag()
 # says to run --unlock.
 LOCK_DIR = os.path.join(".snakemake", "locks")
 LOCK_OWNER = os.path.join(LOCK_DIR, "panelsim.owner")
+# The killed run's jobs may still run (orphans): each simulate job keeps a pid file here while it
+# runs (workflow/scripts/_wf.py register_job). While one names a live process on this host, the
+# lock is kept (parse time) and no run starts (onstart, also after a manual --unlock).
+JOBS_DIR = f"{RESULTS}/jobs"
+
+
+def _wf_module():
+    """workflow/scripts/_wf.py (the job scripts' helpers; standard library only at import)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "_panelsim_wf", os.path.join(workflow.basedir, "workflow", "scripts", "_wf.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+_WF = _wf_module()
+
+
+def refuse_if_jobs_alive():
+    """onstart: stop before any job while jobs of an earlier run still run on this host."""
+    alive = _WF.live_jobs(JOBS_DIR)
+    if alive:
+        raise WorkflowError(_WF.live_jobs_message(alive, JOBS_DIR))
 
 
 def _process_is_snakemake(pid):
@@ -122,6 +147,10 @@ def remove_stale_lock():
     except (OSError, ValueError):
         return
     if host != socket.gethostname() or _process_is_snakemake(pid):
+        return
+    alive = _WF.live_jobs(JOBS_DIR)
+    if alive:   # the lock stays: Snakemake refuses to run, after this line
+        print(_WF.live_jobs_message(alive, JOBS_DIR), file=sys.stderr)
         return
     locks = [f for f in os.listdir(LOCK_DIR) if f.endswith(".lock")]
     for name in locks:

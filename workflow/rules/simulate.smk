@@ -40,6 +40,7 @@ rule simulate:
     params:
         case=case_params,
         numerics=NUMERICS,
+        jobs_dir=JOBS_DIR,
     threads: 1
     resources:
         mem_mb=2000,

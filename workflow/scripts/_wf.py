@@ -4,9 +4,12 @@
 imported) and logs to ``snakemake.log[0]``. panelsim is the installed one (``pip install .`` or
 ``pip install -e .``), as in the Snakefile.
 """
+import atexit
 import importlib.util
 import logging
 import os
+import signal
+import socket
 import sys
 from pathlib import Path
 
@@ -77,3 +80,98 @@ def check_case_files_or_exit(log, sm, paths):
         log.error("%d case file(s) rejected; run snakemake again (the same command, whatever its "
                   "target) to re-simulate them", len(errors))
         sys.exit(1)
+
+
+# ---- running jobs: one pid file each, so that a later run sees the jobs of a killed one --------
+# After SIGKILL of Snakemake its jobs keep running (orphans). A later run must not simulate the
+# same cases at the same time: common.smk refuses to start while a pid file names a live process
+# on this host (jobs on other hosts, e.g. under SLURM, cannot be checked from here).
+
+def _start_time(pid):
+    """The process's start time in clock ticks since boot (/proc/<pid>/stat field 22), or None
+    where /proc is missing: with the pid it names one process (a pid is reused, this pair not)."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return int(fh.read().rsplit(")", 1)[1].split()[19])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def register_job(folder, name):
+    """Write ``folder/<name>.pid`` ("pid host name start-time") for this process and remove it
+    when the process ends (normal exit, an exception, SIGTERM or SIGINT; after SIGKILL the file
+    stays and names a dead process, which live_jobs ignores and removes)."""
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, f"{name}.pid")
+    tmp = f"{path}.{os.getpid()}.tmp"
+    with open(tmp, "w") as fh:
+        fh.write(f"{os.getpid()} {socket.gethostname()} {name} {_start_time(os.getpid()) or '-'}\n")
+    os.replace(tmp, path)
+
+    def remove():
+        try:
+            with open(path) as fh:
+                mine = fh.read().split()[:1] == [str(os.getpid())]
+            if mine:
+                os.remove(path)
+        except OSError:
+            pass
+
+    atexit.register(remove)
+    for sig in (signal.SIGTERM, signal.SIGINT):   # Snakemake stops its jobs with these
+        signal.signal(sig, lambda signum, frame: sys.exit(128 + signum))
+    return path
+
+
+def _alive(pid, start):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:     # someone else's process: alive
+        pass
+    now = _start_time(pid)
+    return start in (None, "-") or now is None or str(now) == str(start)
+
+
+def live_jobs(folder):
+    """[(name, pid)] of the pid files in ``folder`` whose process runs on this host; pid files of
+    dead processes (a job killed with SIGKILL) are removed."""
+    out = []
+    try:
+        names = sorted(os.listdir(folder))
+    except OSError:
+        return out
+    host = socket.gethostname()
+    for fname in names:
+        if not fname.endswith(".pid"):
+            continue
+        path = os.path.join(folder, fname)
+        try:
+            with open(path) as fh:
+                parts = fh.read().split()
+            pid, job_host, name = int(parts[0]), parts[1], parts[2]
+            start = parts[3] if len(parts) > 3 else None
+        except (OSError, ValueError, IndexError):
+            continue
+        if job_host != host:
+            continue
+        if _alive(pid, start):
+            out.append((name, pid))
+        else:
+            try:
+                os.remove(path)
+            except OSError:
+                pass
+    return out
+
+
+def live_jobs_message(jobs, folder):
+    """One line: which jobs still run, and what to do."""
+    listed = ", ".join(f"{name} (pid {pid})" for name, pid in jobs[:8])
+    more = f" and {len(jobs) - 8} more" if len(jobs) > 8 else ""
+    pids = " ".join(str(pid) for _, pid in jobs)
+    return (f"panelsim: {len(jobs)} job(s) of an earlier Snakemake run (killed?) still running on "
+            f"this host: {listed}{more}; not starting, so that they are not simulated twice at "
+            f"once: wait for them to finish (or stop them: kill {pids}), then run the same "
+            f"command again (pid files in {folder})")

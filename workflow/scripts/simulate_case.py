@@ -12,6 +12,8 @@ from panelsim.errors import ParameterError, SolverDivergenceError  # noqa: E402
 from panelsim.io import annotate, failed_case_dataset, write_dataset  # noqa: E402
 
 cid = snakemake.wildcards.case  # noqa: F821
+# a pid file while this job runs: a later run refuses to start beside it (common.smk)
+_wf.register_job(snakemake.params.jobs_dir, cid)  # noqa: F821
 out = snakemake.output[0]  # noqa: F821
 params = dict(snakemake.params.case)  # noqa: F821
 numerics = dict(snakemake.params.numerics)  # noqa: F821
