@@ -4,6 +4,7 @@
 #   snakemake -j2                                  full study (195 seed cases + discretisation)
 #   snakemake -j2 --config preset=quick            reduced sweep, low resolution -> results/quick/
 #   snakemake --report report.html                 one page: figures, scaling table, run statistics
+#   snakemake --report report.html --config preset=quick        the same for the quick preset
 #   snakemake --workflow-profile slurm             SLURM via the executor plugin (profiles/slurm)
 #   snakemake -j2 --configfile studies/heave_pitch.yaml
 #                                                  another study (`study: generic`): its cases,
@@ -94,6 +95,9 @@ else:
 
         include: "workflow/rules/generic.smk"
 
+
+    # the README's `snakemake --report report.html` names the preset whose results it shows
+    refuse_report_without_results([SWEEP, *study_targets()])
 
     # light rules run on the submitting host, also under the SLURM executor
     localrules:

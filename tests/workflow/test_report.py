@@ -5,7 +5,9 @@ preset with the real solver, and in test_hardening.py with the synthetic simulat
 import importlib.util
 import re
 
-from workflow_helpers import REPO
+import pytest
+
+from workflow_helpers import REPO, snakemake
 
 SCRIPT = REPO / "workflow" / "scripts" / "report_captions.py"
 
@@ -41,3 +43,29 @@ def test_captions_are_valid_restructuredtext():
         # halt on warnings: a stray |...| (substitution) or trailing _ (reference) would be one
         docutils.core.publish_doctree(path.read_text(), settings_overrides={
             "halt_level": docutils.utils.Reporter.WARNING_LEVEL, "report_level": 5})
+
+
+def test_readme_documents_the_quick_presets_report_command():
+    """Issue 20 §2: the README's report command for the quick preset names the preset (the
+    command test_figures.py::test_quick_report runs after `snakemake -j2 --config preset=quick`)."""
+    readme = (REPO / "README.md").read_text()
+    assert "snakemake --report report.html --config preset=quick" in readme
+    figures_test = (REPO / "tests" / "workflow" / "test_figures.py").read_text()
+    assert '"--report", "report.html", "--config", "preset=quick"' in figures_test
+
+
+@pytest.mark.workflow
+def test_report_without_results_says_which_command_in_one_line(workdir):
+    """The README's plain `snakemake --report report.html` where only the quick preset ran: one
+    line naming what is missing and the command that reports the quick run (was: ~240 warnings,
+    then "scaling_table.html ... does not exist")."""
+    (workdir / "results" / "quick").mkdir(parents=True)
+    (workdir / "results" / "quick" / "sweep.nc").write_bytes(b"")   # the quick run's output
+    r = snakemake(workdir, "--report", "report.html", timeout=300)
+    out = r.stdout + r.stderr
+    assert r.returncode != 0
+    lines = [line for line in out.splitlines() if line.startswith("panelsim: no report")]
+    assert len(lines) == 1, out[-3000:]
+    assert "results/sweep.nc does not exist" in lines[0]
+    assert "snakemake --report report.html --config preset=quick" in lines[0]
+    assert len(out.splitlines()) < 30 and not (workdir / "report.html").exists()

@@ -210,3 +210,26 @@ def report_status():
             print("panelsim sweep: " + status_summary(ds), file=sys.stderr)
     except Exception as e:  # a summary must never fail a finished run
         print(f"panelsim sweep: could not summarise {SWEEP}: {e}", file=sys.stderr)
+
+
+# ---- `snakemake --report report.html`: the report of the results that exist ------------------
+def refuse_report_without_results(required):
+    """`--report` (the main process's command line) for a config whose results are not there
+    (e.g. the README's plain command after only the quick preset ran) would give hundreds of
+    warnings and then "... does not exist": say in one line what is missing and which command
+    makes the report of the runs that exist (presets whose sweep.nc is there)."""
+    if not (workflow.is_main_process and any(a == "--report" or a.startswith("--report=")
+                                             for a in sys.argv)):
+        return
+    missing = [f for f in required if not os.path.exists(f)]
+    if not missing:
+        return
+    made = [name for name, p in (_effective.get("presets") or {}).items()
+            if isinstance(p, dict) and os.path.exists(f"{str(p.get('results_dir', '')).rstrip('/')}/sweep.nc")]
+    hint = "; ".join(f"snakemake --report report.html --config preset={n}"
+                     for n in (made or ["quick"]))
+    more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
+    raise WorkflowError(
+        f"panelsim: no report for preset {config.get('preset', 'full')!r} yet: {missing[0]} does "
+        f"not exist{more}; run that study first (the same command with -j2 instead of --report), "
+        f"or report the run you made: {hint}")
