@@ -4,6 +4,7 @@
 #   snakemake -j2                                  full study (195 seed cases + discretisation)
 #   snakemake -j2 --config preset=quick            reduced sweep, low resolution -> results/quick/
 #   snakemake --report report.html                 one page: figures, scaling table, run statistics
+#   snakemake --report report.html --config preset=quick        the same for the quick preset
 #   snakemake --workflow-profile slurm             SLURM via the executor plugin (profiles/slurm)
 #   snakemake -j2 --configfile studies/heave_pitch.yaml
 #                                                  another study (`study: generic`): its cases,
@@ -21,6 +22,16 @@ from snakemake.utils import min_version, validate
 min_version("8.0")
 
 configfile: os.path.join(workflow.basedir, "config.yaml")
+
+
+def seed_folders():
+    """The seed study's folders (config.yaml beside this file): no other study writes there."""
+    import yaml
+
+    from panelsim.study.config import seed_results_dirs
+
+    with open(os.path.join(workflow.basedir, "config.yaml")) as fh:
+        return seed_results_dirs(yaml.safe_load(fh))
 
 
 # a config with a `school` block is the school example study (workflow/rules/school.smk): it
@@ -85,6 +96,9 @@ else:
         include: "workflow/rules/generic.smk"
 
 
+    # the README's `snakemake --report report.html` names the preset whose results it shows
+    refuse_report_without_results([SWEEP, *study_targets()])
+
     # light rules run on the submitting host, also under the SLURM executor
     localrules:
         all,
@@ -93,6 +107,7 @@ else:
 
 
     onstart:
+        refuse_if_jobs_alive()
         record_lock_owner()
 
 

@@ -21,10 +21,13 @@ WARMUP_SCRIPT = os.path.join(workflow.basedir, "workflow", "scripts", "warmup.py
 # A study other than the seed's (`study: generic`, e.g. config/heave_pitch.yaml) describes itself
 # completely: its --configfile replaces config.yaml (the seed's sweep) instead of being merged over
 # it, which is Snakemake's default.
+# It must also name its own results_dir: none of the seed's folders (config.yaml's results_dir,
+# its presets' and figure folders), which hold the seed's committed results.
 _overrides = dict(workflow.config_settings.overwrite_config or {})
 _raw_config = dict(_overrides) if _overrides.get("study") == "generic" else dict(config)
 try:
-    _effective = _config.effective_config(_raw_config, overrides=_overrides)
+    _effective = _config.effective_config(_raw_config, overrides=_overrides,
+                                          seed_dirs=seed_folders())
 except _cases.ConfigError as _e:
     raise WorkflowError(str(_e)) from None
 config.clear()
@@ -46,6 +49,16 @@ WARMUP_FLAG = f"{RESULTS}/cases/.numba_warmup.done"
 CHECKED_FLAG = f"{RESULTS}/cases/.checked"
 # case files that failed the check are moved here, so that the next run re-simulates them
 REJECTED_DIR = f"{RESULTS}/cases/rejected"
+# one line per rejected file (panelsim.study.gather.check_case_files); an input of gather once it exists
+REJECTIONS = f"{REJECTED_DIR}/rejections.log"
+
+
+def rejections_input(wildcards=None):
+    """The rejections log, when there is one. After a rejection the case is missing, but Snakemake
+    re-makes a missing input only for a job that has to run anyway: an existing sweep.nc named as
+    the target would be "up to date" and the case never re-made. A new or longer rejections log
+    (a changed input) makes gather, and so the missing case, run whatever target is named."""
+    return [REJECTIONS] if os.path.exists(REJECTIONS) else []
 
 
 wildcard_constraints:
@@ -84,6 +97,31 @@ _restore_warmup_flag()
 # says to run --unlock.
 LOCK_DIR = os.path.join(".snakemake", "locks")
 LOCK_OWNER = os.path.join(LOCK_DIR, "panelsim.owner")
+# The killed run's jobs may still run (orphans): each simulate job keeps a pid file here while it
+# runs (workflow/scripts/_wf.py register_job). While one names a live process on this host, the
+# lock is kept (parse time) and no run starts (onstart, also after a manual --unlock).
+JOBS_DIR = f"{RESULTS}/jobs"
+
+
+def _wf_module():
+    """workflow/scripts/_wf.py (the job scripts' helpers; standard library only at import)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "_panelsim_wf", os.path.join(workflow.basedir, "workflow", "scripts", "_wf.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+_WF = _wf_module()
+
+
+def refuse_if_jobs_alive():
+    """onstart: stop before any job while jobs of an earlier run still run on this host."""
+    alive = _WF.live_jobs(JOBS_DIR)
+    if alive:
+        raise WorkflowError(_WF.live_jobs_message(alive, JOBS_DIR))
 
 
 def _process_is_snakemake(pid):
@@ -109,6 +147,10 @@ def remove_stale_lock():
     except (OSError, ValueError):
         return
     if host != socket.gethostname() or _process_is_snakemake(pid):
+        return
+    alive = _WF.live_jobs(JOBS_DIR)
+    if alive:   # the lock stays: Snakemake refuses to run, after this line
+        print(_WF.live_jobs_message(alive, JOBS_DIR), file=sys.stderr)
         return
     locks = [f for f in os.listdir(LOCK_DIR) if f.endswith(".lock")]
     for name in locks:
@@ -168,3 +210,26 @@ def report_status():
             print("panelsim sweep: " + status_summary(ds), file=sys.stderr)
     except Exception as e:  # a summary must never fail a finished run
         print(f"panelsim sweep: could not summarise {SWEEP}: {e}", file=sys.stderr)
+
+
+# ---- `snakemake --report report.html`: the report of the results that exist ------------------
+def refuse_report_without_results(required):
+    """`--report` (the main process's command line) for a config whose results are not there
+    (e.g. the README's plain command after only the quick preset ran) would give hundreds of
+    warnings and then "... does not exist": say in one line what is missing and which command
+    makes the report of the runs that exist (presets whose sweep.nc is there)."""
+    if not (workflow.is_main_process and any(a == "--report" or a.startswith("--report=")
+                                             for a in sys.argv)):
+        return
+    missing = [f for f in required if not os.path.exists(f)]
+    if not missing:
+        return
+    made = [name for name, p in (_effective.get("presets") or {}).items()
+            if isinstance(p, dict) and os.path.exists(f"{str(p.get('results_dir', '')).rstrip('/')}/sweep.nc")]
+    hint = "; ".join(f"snakemake --report report.html --config preset={n}"
+                     for n in (made or ["quick"]))
+    more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
+    raise WorkflowError(
+        f"panelsim: no report for preset {config.get('preset', 'full')!r} yet: {missing[0]} does "
+        f"not exist{more}; run that study first (the same command with -j2 instead of --report), "
+        f"or report the run you made: {hint}")
