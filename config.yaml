@@ -19,10 +19,10 @@ numerics:
   u0: scaling            # start policy: initial speed in m/s (seed: 0.1) or "scaling" (Garrick
                          # estimate of the final speed; the steady state does not depend on it)
   wake_method: fast      # treecode rollup with a frozen far wake; the freeze distance is
-                         # panelsim.params.Numerics' (docs/method.md §2.11)
+                         # panelsim.params.Numerics' (docs/method.md §4.7)
   delta: 0.06            # Krasny core size / chord (seed)
   te_panel_factor: 0.4   # trailing-edge panel length / (|U| dt) (seed)
-  # faster steady state and bounded cost for dense wakes (docs/method.md §2.7, §2.10):
+  # faster steady state and bounded cost for dense wakes (docs/method.md §6.1, §4.6):
   acceleration: newton   # speed restarts at the force-balance estimate (plain path: none)
   merge_spacing: 1.0     # merge same-sign wake vortex runs shorter than 1 delta, > 1 c behind
   tree_near_cutoff: 6.0  # exact Krasny kernel within 6 delta of a wake target (multipole beyond)

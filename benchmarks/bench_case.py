@@ -9,7 +9,7 @@ Every case runs twice, one run after the other in this process: the plain path (
 = "none"``, no wake merging, the treecode's defaults: the seed study's numerics) and the new path
 (``--new-acceleration``, panelsim.runs.steady_state; ``merge_spacing = --new-merge-spacing`` delta,
 panelsim.flow.wake_merge; the exact-kernel radius for wake targets ``--new-near-cutoff`` delta,
-docs/method.md §2.7 and §2.10), to the seed's steady-state criterion (tolerance 1e-4,
+docs/method.md §6.1 and §4.6), to the seed's steady-state criterion (tolerance 1e-4,
 steady_cycles 2, min_cycles 3) from u0. ``--fixed-cycles K`` instead runs exactly K cycles
 (tolerance 0, no speed restarts: a throughput measurement). The default cases are the dense-wake
 pair of the performance targets: Li 0.4 / A* 0.3 / DC 0.2 (slow swimmer, wake spacing ~0.05 delta)

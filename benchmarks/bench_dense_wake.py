@@ -8,7 +8,7 @@ the Garrick start (plain coupling, --method wake evaluation, freeze 15 c, single
 each variant:
 
 * base     no merging, the treecode's defaults (the reference of the difference columns);
-* mS       ``merge_spacing = S`` (Numerics, docs/method.md §2.10): same-sign runs of free nodes of
+* mS       ``merge_spacing = S`` (Numerics, docs/method.md §4.6): same-sign runs of free nodes of
            extent < S delta, more than 1 chord behind the TE, merged every 50 steps;
 * mScK     the same with the treecode's exact-kernel radius for wake targets K delta (default 12;
            fast method only);

@@ -1,5 +1,5 @@
 """Wall time of one full solver time step (Simulation.solve + Simulation.advance_wake) at N = 150,
-direct vs fast wake path, as the wake grows (docs/method.md §2.10).
+direct vs fast wake path, as the wake grows (docs/method.md §4.6).
 
 The wake is a real one: the self-propelled swimmer of bench_case.py (Li = 0.04, A* = 0.7,
 DC = 0.2, f = 1 Hz, N = N_step = 150, the sweep's longest kind of case; started at the
@@ -14,7 +14,7 @@ freezing: every node rolls up) and its step is timed from the same state.
 
 Prints one line per size, ``N_w=... direct_ms=... fast_ms=... ratio=... threads=T`` with median
 wall times in ms, where ratio = fast_ms(N_w) / fast_ms(first size) (the target, docs/method.md
-§2.10, is ratio <= 3 and fast_ms <= 5 at N_w = 4e4 vs 1e3); comment lines give the active/frozen
+§4.6, is ratio <= 3 and fast_ms <= 5 at N_w = 4e4 vs 1e3); comment lines give the active/frozen
 node counts, direct/fast speed-up and the load average. Growing the wake to 4e4 takes a few
 minutes.
 """

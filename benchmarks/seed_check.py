@@ -2,7 +2,7 @@
 
 Runs each case with the committed config's numerics (exactly as the workflow does) and prints its
 scalars next to the values in results/sweep.nc. Any solver change that must not move the seed's
-numbers is checked with this script (docs/method.md §5).
+numbers is checked with this script (docs/method.md §12.1).
 
     python benchmarks/seed_check.py                 # the default handful, full resolution
     python benchmarks/seed_check.py --json out.json # also store the numbers

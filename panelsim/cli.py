@@ -90,7 +90,7 @@ def _add_numerics(p, case_cls):
                         "through)")
 
 
-GAIT_HELP = ("How the amplitude flags combine (docs/method.md §6): --A-star alone is the seed's "
+GAIT_HELP = ("How the amplitude flags combine (docs/method.md §3): --A-star alone is the seed's "
              "pitch about the LE (or, with --pivot, the A* target); --heave with --A-star: A* is "
              "the target, theta0 solved for; --pitch-deg gives theta0 directly (A* then comes "
              "from the motion, written as A_star_actual; --A-star is ignored); --heave alone is "

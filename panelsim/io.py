@@ -1,5 +1,5 @@
 """netCDF output: one table of variables (units, long names, seed equations), dataset builders,
-atomic writes (docs/method.md §2.13).
+atomic writes (docs/method.md §8.2).
 
 Output paths (:func:`check_output_path`, used by the CLI before any simulation starts and by
 :func:`write_dataset`):

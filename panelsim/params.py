@@ -14,7 +14,7 @@
   :class:`~panelsim.errors.ParameterError` naming the field and its allowed values.
 
 The bounds are what is physically and numerically meaningful, generous around every value the
-seed study and the tests use (docs/method.md §2.7, §2.11).
+seed study and the tests use (docs/method.md §6.1, §4.7).
 """
 from __future__ import annotations
 
@@ -63,7 +63,7 @@ RANGES = {
     "tree_near_cutoff": (0.0, math.inf, True, False, "exact-kernel radius / delta, wake targets"),
     "tree_body_cutoff": (0.0, math.inf, True, False, "exact-kernel radius / delta, body targets"),
     "merge_spacing": (0.0, 2.0, True, True, "wake-merge run extent / delta (0: off)"),
-    # other gaits (docs/method.md §6)
+    # other gaits (docs/method.md §3)
     "heave": (0.0, 2.0, True, True, "heave amplitude h0 / chord"),
     "phase_deg": (-360.0, 360.0, True, True, "phase by which the pitch leads the heave, degrees"),
     "pivot": (-0.5, 1.5, True, True, "pitch axis x_p / chord from the leading edge"),
@@ -112,7 +112,7 @@ CASE_NUMERICS = ("N", "N_step", "delta", "te_panel_factor", "collocation_inset",
 
 #: The study's numerics (config.yaml), the defaults of SwimmerCase (also of a school's swimmers)
 #: and of ``panelsim run``: a Garrick-based starting speed, Newton speed restarts, merged dense
-#: wakes and the exact wake kernel within 6 delta (docs/method.md §2.7, §2.8, §2.10). The plain
+#: wakes and the exact wake kernel within 6 delta (docs/method.md §6.1, §6.2, §4.6). The plain
 #: path stays available by explicit values (PLAIN_NUMERICS).
 STUDY_NUMERICS = {"u0": "scaling", "acceleration": "newton", "merge_spacing": 1.0,
                   "tree_near_cutoff": 6.0}
@@ -295,13 +295,13 @@ class Numerics:
     wake_method: str = field(default="fast", metadata={
         "help": "wake evaluation: fast (treecode + frozen far wake) or direct",
         "flag": "--wake-method"})
-    # One default for every case and the workflow (docs/method.md §2.11): swimmer Ubar and CoT
+    # One default for every case and the workflow (docs/method.md §4.7): swimmer Ubar and CoT
     # at 15 c are within 2e-5 of 30 c and the seed study ran at 15 c; strong-wake prescribed
     # loads differ by ~1e-3 at 15 c, which is why PrescribedCase defaults to wake_method="direct".
     freeze_distance: float = field(default=15.0, metadata={
         "help": "far wake frozen beyond this many chords from the TE (fast method)",
         "flag": "--freeze-distance"})
-    # the study's (STUDY_NUMERICS; docs/method.md §2.10): same-sign runs of free nodes shorter
+    # the study's (STUDY_NUMERICS; docs/method.md §4.6): same-sign runs of free nodes shorter
     # than this many delta, older than 1 chord behind the TE, merged every 50 steps
     # (panelsim.flow.wake_merge); 0 = off
     merge_spacing: float = field(default=STUDY_NUMERICS["merge_spacing"], metadata={
@@ -329,7 +329,7 @@ def _numerics(self) -> Numerics:
 
 @dataclass(frozen=True)
 class _GaitFields:
-    """The gait and section fields of both cases (docs/method.md §6); defaults: the seed's gait."""
+    """The gait and section fields of both cases (docs/method.md §3); defaults: the seed's gait."""
 
     section: str = "teardrop"        # 'teardrop' (b/c = thickness), 'vandevooren', 'nacaMPTT'
     heave: float = 0.0               # h0 / c
@@ -403,7 +403,7 @@ def check_can_converge(case, max_cycles=None):
     (within ``max_cycles``, default the case's own: a school's limit may replace it).
 
     Steady state needs ``steady_cycles`` consecutive cycles and at least ``min_cycles`` cycles
-    (docs/method.md §2.7), so ``max_cycles`` below either can never converge. Such a case is
+    (docs/method.md §6.1), so ``max_cycles`` below either can never converge. Such a case is
     still a valid fixed-length run (it stops at ``max_cycles`` with converged = 0; the tests and
     the workflow's warm-up use that), so SwimmerCase accepts it; the CLI's ``run`` and the
     workflow config, whose purpose is the steady state, reject it with this check.

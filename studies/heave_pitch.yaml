@@ -1,4 +1,4 @@
-# An example study beyond the seed (docs/method.md §6): combined heave and pitch of the seed's
+# An example study beyond the seed (docs/method.md §3): combined heave and pitch of the seed's
 # teardrop (b/c = 0.1) about its leading edge, self-propelled at Li = 0.08, f = 1 Hz.
 #   h(t) = h0 c sin(2 pi f t),  theta(t) = theta0 sin(2 pi f t + phase)   (pitch leads heave)
 # theta0 is solved for so that the peak-to-peak trailing-edge excursion is A* = 0.5 (A_star is the

@@ -52,7 +52,7 @@ class Section:
 
 
 def teardrop_half_thickness(x, chord, thickness):
-    """Half-thickness of the teardrop (Marais et al. 2012; docs/method.md §2.1) at chordwise x, m.
+    """Half-thickness of the teardrop (Marais et al. 2012; docs/method.md §2) at chordwise x, m.
 
     A semicircle of diameter b = thickness * chord centred at (b/2, 0), then straight lines from
     (b/2, +-b/2) to the sharp trailing edge (chord, 0).
@@ -66,7 +66,7 @@ def teardrop_half_thickness(x, chord, thickness):
 
 
 def teardrop_nodes(N, chord=0.07, thickness=0.1):
-    """Nodes of the teardrop, N/2 panels per surface, cosine-spaced in x (docs/method.md §2.1)."""
+    """Nodes of the teardrop, N/2 panels per surface, cosine-spaced in x (docs/method.md §2)."""
     check_panel_count(N)
     check_range("thickness", thickness)
     half = N // 2

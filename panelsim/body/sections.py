@@ -1,4 +1,4 @@
-"""Sections by name: the teardrop (default), Van de Vooren and NACA 4-digit (docs/method.md §2.1, §6).
+"""Sections by name: the teardrop (default), Van de Vooren and NACA 4-digit (docs/method.md §2, §3).
 
 NACA 4-digit 'MPTT' (Abbott & von Doenhoff, *Theory of Wing Sections*, 1959, sect. 6.4): maximum
 camber M % of the chord at P tenths of the chord from the leading edge, thickness TT % of the
@@ -95,7 +95,7 @@ def naca4_nodes(N, naca: Naca4, chord=1.0, return_stations=False):
 
 def naca4(N, code="naca0012", chord=1.0, collocation_inset=0.15) -> Section:
     """A panelled NACA 4-digit section; collocation points inset by ``collocation_inset`` of the
-    local half-thickness along the inward normal (docs/method.md §2.1).
+    local half-thickness along the inward normal (docs/method.md §2).
 
     The local half-thickness is y_t at the mean-line station midway between the panel's two
     nodes: on a cambered section the surface x near the LE differs from the mean-line x (it can

@@ -81,7 +81,7 @@ $defs:
     uniqueItems: true
     description: time steps per burst period
     items: {type: integer, minimum: 8, maximum: 100000}
-  # the gait and section of a case (docs/method.md §6); a value at the seed's default
+  # the gait and section of a case (docs/method.md §3); a value at the seed's default
   # (heave 0, pivot 0, pitch_deg null, section teardrop, envelope_power 1) keeps the seed's id
   values_heave:
     type: array
@@ -127,7 +127,7 @@ $defs:
     description: >
       one sweep block; N and N_step default to numerics.N and numerics.N_step, the gait keys to
       the seed's gait. With heave > 0 (and pitch_deg null) A_star is the target A* and theta0 is
-      solved for; with pitch_deg given A_star is not used (docs/method.md §6).
+      solved for; with pitch_deg given A_star is not used (docs/method.md §3).
     properties:
       description: {type: string}
       Li: {$ref: "#/$defs/values_Li"}
@@ -205,23 +205,23 @@ $defs:
         type: string
         enum: [none, newton]
         default: newton
-        description: "steady-state acceleration: 'newton' speed restarts (the default, panelsim.params.STUDY_NUMERICS; docs/method.md §2.7) or 'none' (plain coupling, the seed)"
+        description: "steady-state acceleration: 'newton' speed restarts (the default, panelsim.params.STUDY_NUMERICS; docs/method.md §6.1) or 'none' (plain coupling, the seed)"
       merge_spacing:
         type: number
         minimum: 0
         maximum: 2
         default: 1.0
-        description: "merge same-sign runs of wake vortices closer than this many delta, more than 1 c behind the TE (0: off; docs/method.md §2.10)"
+        description: "merge same-sign runs of wake vortices closer than this many delta, more than 1 c behind the TE (0: off; docs/method.md §4.6)"
       tree_near_cutoff:
         type: number
         minimum: 0
         default: 6.0
-        description: "exact Krasny kernel within this many delta of a wake target (fast method; docs/method.md §2.10)"
+        description: "exact Krasny kernel within this many delta of a wake target (fast method; docs/method.md §4.6)"
       freeze_distance:
         type: number
         exclusiveMinimum: 0
         default: 15.0
-        description: far-wake elements beyond this many chords from the TE stop rolling up (docs/method.md §2.11)
+        description: far-wake elements beyond this many chords from the TE stop rolling up (docs/method.md §4.7)
       delta:
         type: number
         minimum: 1.0e-4

@@ -78,7 +78,7 @@ class BodySystem:
 class BodyPose:
     """The body placed in the inertial frame at one instant (all arrays inertial).
 
-    Frames (docs/method.md §2.1, §2.6 and §6): the body frame has the LE at the origin and the
+    Frames (docs/method.md §2, §3.1 and §3): the body frame has the LE at the origin and the
     chord along +x; the inertial frame is fixed to the undisturbed fluid, the body swims toward -x.
     A frame translating with the swimmer carries the body-frame origin (at theta = 0) at
     (x_le, z_le) with velocity (u_frame, w_frame).  Relative to that frame the body heaves (its
@@ -164,7 +164,7 @@ class BodyPose:
 
 
 def pitching_moment(pose: BodyPose, pressure, length):
-    """Pressure moment about the pivot, nose-up positive, N m/m (docs/method.md §6).
+    """Pressure moment about the pivot, nose-up positive, N m/m (docs/method.md §3).
 
     With the panel forces F_j = -p_j L_j n_j (seed eq. Forces) at the midpoints r_j,
     M = sum_j [(z_j - z_p) F_x,j - (x_j - x_p) F_z,j]: nose up is a clockwise rotation in the

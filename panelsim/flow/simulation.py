@@ -76,7 +76,7 @@ class Simulation:
               push_out=True) -> StepOutput:
         """Solve the flow at one instant: the frame at x_le moving at -U along x, the body
         heaving to h (m, rate h_dot) and pitched by theta (rate theta_dot) about the pivot at
-        x_p = pivot * chord (docs/method.md §6; the defaults are the seed's LE pitch, bit for
+        x_p = pivot * chord (docs/method.md §3; the defaults are the seed's LE pitch, bit for
         bit).
 
         ``commit=False`` is a trial of the step (the strong coupling of panelsim.dynamics): the
@@ -126,7 +126,7 @@ class Simulation:
     def advance_wake(self):
         """Roll up the free wake over dt (forward Euler), shed the TE panel (Kelvin), apply
         the wake model's far-wake policy and the node merging (merge_spacing; 0: off;
-        docs/method.md §2.10)."""
+        docs/method.md §4.6)."""
         s, wake = self.last, self.wake
         tip_x, tip_z = s.tip_x, s.tip_z
         if self.numerics.rollup:

@@ -6,9 +6,9 @@ flow fields rebuilt from stored snapshots (``flowfield.snapshot_velocity``):
 
   body sources (exact near, Gauss far) + body doublets (vortex pairs at the body nodes) + the
   TE-panel tip vortex + the free wake's blobs, the vortices with the seed's desingularised
-  Biot-Savart law (Krasny 1986; seed "Numerical Methods", docs/method.md §2.3).
+  Biot-Savart law (Krasny 1986; seed "Numerical Methods", docs/method.md §4.4).
 
-A wake model bundles what depends on ``Numerics.wake_method`` (docs/method.md §2.10, §2.11):
+A wake model bundles what depends on ``Numerics.wake_method`` (docs/method.md §4.6, §4.7):
 the wake influence (potential at the body, velocity at points), the body's velocity at wake
 points, and the far-wake freezing policy. :func:`wake_model` builds the one the settings ask for.
 
@@ -89,8 +89,8 @@ class DirectWake:
 
 class FastWakeModel:
     """The fast path: the dual-tree wake evaluator, the body's multipole far field, and freezing
-    of the far wake beyond ``freeze_distance`` from the trailing edge (docs/method.md §2.10,
-    §2.11).
+    of the far wake beyond ``freeze_distance`` from the trailing edge (docs/method.md §4.6,
+    §4.7).
 
     Parameters
     ----------

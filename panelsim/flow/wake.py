@@ -9,7 +9,7 @@ Storage (oldest first, capacity grows by doubling so shedding is O(1) amortised)
   n_frozen         nodes 0..n_frozen-1 no longer roll up (far-wake policy); they keep inducing.
 The trailing-edge panel tip carries circulation mu[n-1] - mu_TE (see ``tip_circulation``).
 
-Shedding (seed "Numerical Methods"; docs/method.md §2.3): each step the current trailing-edge
+Shedding (seed "Numerical Methods"; docs/method.md §4.4): each step the current trailing-edge
 panel's tip becomes a free node and the panel from the next tip to it carries the TE strength of
 this step, frozen for all time (Kelvin). Rollup (:func:`euler_rollup`): free nodes move with the
 local velocity (forward Euler), induced by body sources (exact), body doublets, the TE panel and
@@ -76,7 +76,7 @@ class WakeState:
         Only the prefix grows, and each node is examined once when it freezes: O(1) amortised.
         Frozen nodes stop rolling up but keep inducing, and nothing about their circulation
         changes (gamma, mu untouched): Kelvin's theorem holds exactly. The default distance,
-        15 chords (params.Numerics; docs/method.md §2.11), is the one the seed study ran at:
+        15 chords (params.Numerics; docs/method.md §4.7), is the one the seed study ran at:
         swimmer Ubar and CoT at 15 c are within ~2e-5 of their values at 30 c (Li = 0.08,
         N = 150). A strong-wake prescribed case (A* = 0.5, k = 1, N = 150, 80 cycles) is more
         sensitive: its per-cycle C_T, C_P differ by a systematic ~1e-3 at 10-25 c and by <= 2e-4
@@ -100,7 +100,7 @@ class WakeState:
 
 def euler_rollup(wake: WakeState, tip_x, tip_z, velocity, dt):
     """The time stepper of the rollup: move the active free nodes and the TE-panel tip over dt
-    with forward Euler (seed "Numerical Methods"; docs/method.md §2.3).
+    with forward Euler (seed "Numerical Methods"; docs/method.md §4.4).
 
     Parameters
     ----------
@@ -128,7 +128,7 @@ def push_out_of_body(wake: WakeState, body_x, body_z, first_node=0, margin=0.5):
 
     A rolled-up node can be swept into the pitching foil; it is moved to its nearest surface point
     plus ``margin`` times the local panel length along the outward normal: a wake point must
-    never end up inside the body (docs/method.md §2.4). Returns the number of nodes moved.
+    never end up inside the body (docs/method.md §4.4). Returns the number of nodes moved.
     """
     from ..body.geometry import points_inside
 

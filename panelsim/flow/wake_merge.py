@@ -13,7 +13,7 @@ nodes g0..g1 is replaced by one node M:
   of a mixed-sign run can lie far outside it), and to an extent below ``spacing``.
 
 The change of the far field is then of second order, (extent / r)^2, and the Krasny core delta
-smooths the near field over delta >> extent (docs/method.md §2.3). Only active (not frozen) nodes
+smooths the near field over delta >> extent (docs/method.md §4.4). Only active (not frozen) nodes
 behind a kept near-trailing-edge segment are merged, so the frozen prefix that the fast evaluator
 caches (panelsim.flow.fastwake) never changes.
 """
@@ -121,7 +121,7 @@ class NoMerge:
 
 
 #: nodes nearer the trailing edge than this many chords are never merged, and merging runs
-#: every this many steps (measured with benchmarks/bench_dense_wake.py, docs/method.md §2.10)
+#: every this many steps (measured with benchmarks/bench_dense_wake.py, docs/method.md §4.6)
 KEEP_CHORDS = 1.0
 EVERY_STEPS = 50
 

@@ -1,4 +1,4 @@
-"""The gait and section of a case (docs/method.md §6): from the case fields to a
+"""The gait and section of a case (docs/method.md §3): from the case fields to a
 :class:`panelsim.motion.gaits.Gait` and a :class:`panelsim.body.geometry.Section`, the A* that normalises the
 coefficients, and the id suffix that tells new cases apart.
 
@@ -37,7 +37,7 @@ from ..body.sections import make_section
 
 def nominal_a_star(gait: Gait, chord):
     """A* used to normalise C_T and C_P: that of the un-enveloped motion (the seed normalises a
-    burst-and-coast swimmer by its nominal A*, not the enveloped 0.98 of it; docs/method.md §2.6).
+    burst-and-coast swimmer by its nominal A*, not the enveloped 0.98 of it; docs/method.md §3.1).
     The seed's PitchKinematics returns its A_star exactly."""
     if isinstance(gait, PitchKinematics):
         return float(gait.A_star)

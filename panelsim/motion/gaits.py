@@ -2,7 +2,7 @@
 
 A gait is anything with the :class:`Gait` protocol: ``motion(t)`` returns the body's heave and pitch
 and their first two time derivatives (:class:`Motion`), and ``pivot``, ``T_burst``, ``T_cycle``
-say about which point it pitches and how it repeats (docs/method.md §2.6 and §6).
+say about which point it pitches and how it repeats (docs/method.md §3.1 and §3).
 
 Conventions (the same as :func:`panelsim.body.geometry.to_inertial` and
 :meth:`panelsim.flow.bem.BodyPose.place`):
@@ -35,7 +35,7 @@ PERIODIC_RTOL = 1e-6           # last row must repeat the first to this fraction
 
 def burst_envelope(t_hat, m):
     """Seed eq. smoothing: y_s = -tanh(m t_hat) tanh(m (t_hat - 1)) and its first two derivatives
-    with respect to t_hat (time in burst periods, docs/method.md §2.6)."""
+    with respect to t_hat (time in burst periods, docs/method.md §3.1)."""
     a = np.tanh(m * t_hat)
     b = np.tanh(m * (t_hat - 1.0))
     A, B = 1.0 - a * a, 1.0 - b * b
@@ -219,7 +219,7 @@ class HeavePitch:
 @dataclass(frozen=True)
 class Intermittent:
     """Burst-and-coast version of any periodic gait (seed eqs. signal, smoothing;
-    docs/method.md §2.6).
+    docs/method.md §3.1).
 
     Within each cycle t_hat = (t mod T_cycle) / T_burst, T_burst = gait.T_burst,
     T_cycle = T_burst / DC.  Over the burst (0 <= t_hat <= 1) every motion component q of the gait

@@ -1,5 +1,5 @@
 """Pitching kinematics about the leading edge: continuous and burst-and-coast (seed eqs. signal,
-smoothing; docs/method.md §2.6).  This is the seed's gait; other gaits (heave, any pivot, combined
+smoothing; docs/method.md §3.1).  This is the seed's gait; other gaits (heave, any pivot, combined
 heave-pitch, user-defined) are in :mod:`panelsim.motion.gaits`, and PitchKinematics is one of them
 (``PitchKinematics(...).motion(t)``; equal to ``Intermittent(Pitch(theta0, f), DC, m)`` to
 round-off, see :meth:`PitchKinematics.as_gait`).

@@ -3,7 +3,7 @@
 A snapshot (written by ``panelsim.simulate(..., snapshot_cycle_fractions=...)``) holds the wake
 nodes and circulations, the body doublets and sources, the TE panel and the pose (x_le, heave h
 and pitch theta with their rates), so the velocity field can be rebuilt anywhere without
-re-simulating, for any section, heave and pivot (docs/method.md §6).
+re-simulating, for any section, heave and pivot (docs/method.md §3).
 """
 from __future__ import annotations
 
@@ -72,7 +72,7 @@ def _snapshot_heave(ds, i):
 
 
 def _snapshot_pose(ds, i, case):
-    """BodySystem and BodyPose of snapshot i: the case's section (docs/method.md §6) placed with
+    """BodySystem and BodyPose of snapshot i: the case's section (docs/method.md §3) placed with
     its heave, pitch about the pivot and the frame speed, as the solver placed it."""
     from ..motion.case_gait import case_section
 
@@ -88,7 +88,7 @@ def snapshot_velocity(ds, i, gx, gz):
     """Velocity (u, w) in m/s of snapshot i on points gx, gz (inertial frame): body sources and
     doublets, the TE-panel tip vortex and the wake blobs (velocity.induced_velocity, summed
     directly). The body is the case's section at the snapshot's pose (heave, pitch about the
-    pivot; docs/method.md §6).
+    pivot; docs/method.md §3).
 
     Body doublets use the exact (singular) vortex-pair velocity, so the field satisfies the
     no-penetration condition near the surface; the rollup itself desingularises them (seed)."""
@@ -136,7 +136,7 @@ def case_config(ds):
 
 
 def cycle_period(case):
-    """T_cycle = T_burst / DC = 1 / (f DC) in s (docs/method.md §2.6)."""
+    """T_cycle = T_burst / DC = 1 / (f DC) in s (docs/method.md §3.1)."""
     return 1.0 / (float(case["f"]) * float(case["DC"]))
 
 
@@ -186,7 +186,7 @@ def vorticity_field(ds, i, window=(-1, 22, -2.5, 2.5), spacing=0.025):
 
     window = (x_min, x_max, z_min, z_max) in chords, x from the leading edge (downstream +),
     spacing in chords. Only blobs within 12 core radii of the window contribute (the Krasny
-    vorticity decays like r^-4: beyond that it is < 1e-4 of a blob's peak; docs/method.md §2.3).
+    vorticity decays like r^-4: beyond that it is < 1e-4 of a blob's peak; docs/method.md §4.4).
     Returns a Dataset with ``omega`` (z, x), the body outline (``x_body``, ``z_body``) and attrs.
     """
     import xarray as xr

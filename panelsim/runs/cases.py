@@ -17,7 +17,7 @@ from ..params import (PLAIN_NUMERICS, STUDY_NUMERICS, _CaseNumerics, _DynamicsFi
 
 
 def _check_gait(case):
-    """Cross-field checks of the gait (docs/method.md §6), cheap enough for construction: a gait
+    """Cross-field checks of the gait (docs/method.md §3), cheap enough for construction: a gait
     file is read and splined (bad file -> ParameterError naming gait_file), the other gaits are
     built (an unreachable A_star target -> ParameterError naming A_star).  The gait is cached on
     the case (not a field: identity and equality are unaffected)."""
@@ -49,7 +49,7 @@ def _check_dynamics(case):
 @dataclass(frozen=True)
 class PrescribedCase(_DynamicsFields, _GaitFields, _CaseNumerics):
     """A foil towed at constant speed U, pitching about its leading edge (the seed's gait) or
-    moving with any gait and section of the gait fields (docs/method.md §6;
+    moving with any gait and section of the gait fields (docs/method.md §3;
     :mod:`panelsim.motion.case_gait` says how A_star, heave, pitch_deg and gait_file combine).
 
     ``f = k U / chord`` must lie in RANGES['f'] (checked, naming k).
@@ -65,7 +65,7 @@ class PrescribedCase(_DynamicsFields, _GaitFields, _CaseNumerics):
     rho: float = 1000.0
     envelope_m: float = 9.0
     # the exact reference by default for towed foils: strong-wake loads move ~1e-3 with the far
-    # wake frozen at 15 c (docs/method.md §2.11); for the same reason no merging (the plain path)
+    # wake frozen at 15 c (docs/method.md §4.7); for the same reason no merging (the plain path)
     wake_method: str = "direct"
     merge_spacing: float = PLAIN_NUMERICS["merge_spacing"]
     tree_near_cutoff: float = PLAIN_NUMERICS["tree_near_cutoff"]
@@ -91,7 +91,7 @@ class PrescribedCase(_DynamicsFields, _GaitFields, _CaseNumerics):
 @dataclass(frozen=True)
 class SwimmerCase(_DynamicsFields, _GaitFields, _CaseNumerics):
     """The seed's self-propelled swimmer: virtual body with drag law + pitching teardrop, or
-    any gait and section of the gait fields (docs/method.md §6; see :mod:`panelsim.motion.case_gait`)."""
+    any gait and section of the gait fields (docs/method.md §3; see :mod:`panelsim.motion.case_gait`)."""
 
     Li: float = 0.08
     A_star: float = 0.5
@@ -110,7 +110,7 @@ class SwimmerCase(_DynamicsFields, _GaitFields, _CaseNumerics):
     min_cycles: int = 3              # ... and not before this many cycles (start-up transient)
     max_cycles: int = 400
     # steady-state acceleration: "newton" speed restarts (the study's, STUDY_NUMERICS;
-    # panelsim.runs.steady_state; docs/method.md §2.7) or "none" (the seed's plain run)
+    # panelsim.runs.steady_state; docs/method.md §6.1) or "none" (the seed's plain run)
     acceleration: str = STUDY_NUMERICS["acceleration"]
 
     def __post_init__(self):

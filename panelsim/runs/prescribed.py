@@ -1,5 +1,5 @@
 """Prescribed motion: the foil towed at constant speed while pitching, and the steady solve used
-for verification against exact potential flow (docs/method.md §4)."""
+for verification against exact potential flow (docs/method.md §11)."""
 from __future__ import annotations
 
 import math
@@ -26,7 +26,7 @@ STEADY_WAKE_LENGTH = 1.0e5  # chords: the starting vortex this far away changes 
 
 def simulate_prescribed(case: PrescribedCase, progress=False):
     """Run a towed foil with the case's gait and section (seed: pitching about the LE;
-    docs/method.md §6); return an xarray.Dataset (time series + last-cycle means).
+    docs/method.md §3); return an xarray.Dataset (time series + last-cycle means).
 
     Raises TypeError unless ``case`` is a :class:`~panelsim.params.PrescribedCase`.
     """

@@ -33,7 +33,7 @@ class TimeSeries:
 
 def cycle_means(series, t0, t1, names):
     """Exact means over [t0, t1] of the piecewise-linear records ``series`` (a dict of arrays
-    with "time"), fractional steps at the ends included (docs/method.md §2.9)."""
+    with "time"), fractional steps at the ends included (docs/method.md §6.3)."""
     t = series["time"]
     i0 = max(int(np.searchsorted(t, t0)) - 1, 0)
     i1 = int(np.searchsorted(t, t1)) + 1

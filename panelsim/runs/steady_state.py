@@ -1,4 +1,4 @@
-"""Acceleration of the approach to the self-propelled steady state (docs/method.md §2.7).
+"""Acceleration of the approach to the self-propelled steady state (docs/method.md §6.1).
 
 The plain loose coupling (panelsim.runs.swimmer) relaxes the cycle-mean speed toward its limit U* with
 one slow mode, time constant about m / (rho Li c U*), 10-25 cycles: most cycles only wait for it.
@@ -206,7 +206,7 @@ def finish_record(ds, policy, cycles, converged, case, mass, A_actual):
     for name, v in values.items():
         ds[name] = ds[name].copy(data=np.asarray(v, dtype=ds[name].dtype))
     ds.attrs["cycle_means"] = ("a + b/j fit over the ordinary cycles after the last speed restart "
-                               "(docs/method.md §2.7)")
+                               "(docs/method.md §6.1)")
     return ds
 
 

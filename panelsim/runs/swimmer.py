@@ -1,6 +1,6 @@
 """The self-propelled swimmer: loose 1-DOF coupling of a virtual body (mass m, drag law) to the
 pitching teardrop (seed "Problem Formulation", "Numerical Methods", "Output Parameters"), or to
-any gait and section of the case (docs/method.md §6; the coupling stays 1-DOF in x).
+any gait and section of the case (docs/method.md §3; the coupling stays 1-DOF in x).
 
 U^{n+1} = U^n + (F_x,net^n / m) dt (forward Euler), x^{n+1} = x^n - (U^{n+1} + U^n) dt / 2
 (trapezoid; the body swims toward -x), F_x,net = thrust - D(U^n) with D = rho C_D S_w U^2 / 2.
@@ -42,7 +42,7 @@ SERIES_NAMES = ("time", "theta", "U", "x_le", "thrust", "drag", "power", "lift",
 def scaling_initial_speed(case: SwimmerCase, A_star=None) -> float:
     """Estimate of the steady mean speed from Garrick's linear theory (seed eq. U_scale with
     C_T^cont = (pi^3/8)(3/4 - w(k)), the linear-theory thrust for pitching about the LE;
-    docs/method.md §2.8), solved self-consistently for U (k = f c / U). Used only as a starting
+    docs/method.md §6.2), solved self-consistently for U (k = f c / U). Used only as a starting
     speed: the run still converges to the seed's criterion, so the result does not depend on it
     (tested)."""
     from scipy.optimize import brentq
@@ -88,7 +88,7 @@ class Snapshot:
     mu_te: float
     tip_x: float
     tip_z: float
-    h: float = 0.0       # heave of the pivot, m (docs/method.md §6)
+    h: float = 0.0       # heave of the pivot, m (docs/method.md §3)
     h_dot: float = 0.0   # its rate, m/s
 
 
@@ -113,7 +113,7 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
     require(case, SwimmerCase, "simulate")   # TypeError naming the expected type
     wall0 = time.perf_counter()
     section = case_section(case)
-    kin = case_gait(case)              # seed: PitchKinematics (docs/method.md §6)
+    kin = case_gait(case)              # seed: PitchKinematics (docs/method.md §3)
     pivot = kin.pivot
     check_moves(case, kin)           # a lone still body: no A-normalised coefficients
     A_actual = case_a_star(case, kin)
@@ -265,7 +265,7 @@ def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, 
 
 def gait_scalars(rec, t0, t1, rho, chord, U, A_star_actual):
     """Means over [t0, t1] of the pitching moment about the pivot and of the heave and pitch
-    powers (docs/method.md §6), the moment's coefficient C_M = M / (rho U^2 c^2 / 2) (mean and
+    powers (docs/method.md §3), the moment's coefficient C_M = M / (rho U^2 c^2 / 2) (mean and
     half peak-to-peak amplitude), and the A* that normalises C_T and C_P."""
     means = cycle_means(rec, t0, t1, ("moment", "power_heave", "power_pitch"))
     inside = (rec["time"] >= t0 - 1e-12 * t1) & (rec["time"] <= t1 * (1 + 1e-12))

@@ -138,7 +138,7 @@ class SchoolSimulation:
         return si / TWO_PI, sr / TWO_PI
 
     def _push_frozen_out(self, j, poses, boxes):
-        """Push wake j's frozen nodes (§2.11) out of every OTHER body. A body's own frozen far
+        """Push wake j's frozen nodes (§4.7) out of every OTHER body. A body's own frozen far
         wake lies freeze_distance behind it, but another body can swim into it; frozen nodes
         do not move by themselves, so a body passing through would otherwise carry vortices
         inside it. A moved frozen node invalidates the fast evaluator's cached blocks."""

@@ -15,7 +15,7 @@ one Dataset with a ``body`` dimension.
 * A wall z = wall_z (chords) is represented by images: each body has a mirror body (same
   section reflected: z -> 2 wall_z - z, theta -> -theta, h -> -h) solved with the school; the
   images are not reported.
-* Steady state (docs/method.md §2.7, §7): every self-propelled body meets the seed's criterion
+* Steady state (docs/method.md §6.1, §7): every self-propelled body meets the seed's criterion
   (its own tolerance, steady_cycles, min_cycles) and every cycle-mean gap to body 0 changes by
   less than ``gap_tolerance`` chords per cycle; a school of towed foils runs the longest n_cycles.
 """

@@ -12,7 +12,7 @@ Case ids have a fixed format, so that file names carry no float noise and can be
     Li0.080_f1.00_DC0.50_A0.50_h0.100_ph90.0          (a gait other than the seed's: the suffix
                                                        of panelsim.motion.case_gait.gait_id_suffix)
 
-A sweep block may also vary the gait and section (docs/method.md §6): ``heave`` (h0/c),
+A sweep block may also vary the gait and section (docs/method.md §3): ``heave`` (h0/c),
 ``phase_deg``, ``pitch_deg``, ``pivot``, ``section`` and ``envelope_power``. A case whose gait
 fields are all at the seed's defaults has exactly the seed's id and identity, so the seed study's
 ids and case hashes are what they were before these keys existed.
@@ -20,7 +20,7 @@ ids and case hashes are what they were before these keys existed.
 A case id names only the swept inputs; the full identity of a case file (inputs, resolution and
 numerics) is :func:`case_hash` of its :class:`~panelsim.params.SwimmerCase`, stored as the file
 attribute ``case_hash`` and checked by :func:`check_case_file` before gathering
-(docs/method.md §2.13).
+(docs/method.md §8.2).
 """
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ _FIELDS = {f.name: f for f in dataclasses.fields(SwimmerCase)}
 DEFAULT_N = _FIELDS["N"].default
 DEFAULT_N_STEP = _FIELDS["N_step"].default
 
-#: the gait and section keys a sweep block may vary (docs/method.md §6; seed defaults omitted)
+#: the gait and section keys a sweep block may vary (docs/method.md §3; seed defaults omitted)
 GAIT_KEYS = ("heave", "phase_deg", "pitch_deg", "pivot", "section", "envelope_power")
 #: parameters a sweep block may vary (lists of values)
 SWEEP_KEYS = ("Li", "A_star", "DC", "f", "N", "N_step", *GAIT_KEYS)
@@ -87,7 +87,7 @@ class CaseFileError(ValueError):
 # --------------------------------------------------------------------------------------------
 def gait_values(params: Mapping) -> dict:
     """The gait keys of ``params`` that differ from the seed's (GAIT_FIELDS), normalised: the
-    phase only counts with heave (without it the phase is not used, docs/method.md §6)."""
+    phase only counts with heave (without it the phase is not used, docs/method.md §3)."""
     out = {}
     for k in GAIT_KEYS:
         v = params.get(k)

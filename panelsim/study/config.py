@@ -263,7 +263,7 @@ def check_cycles(numerics: Mapping, where: str = "numerics") -> None:
     """Cross-field rules without which no case can converge (raise ConfigError).
 
     Steady state needs ``steady_cycles`` consecutive cycles and is not declared before
-    ``min_cycles``: both must fit within ``max_cycles`` (docs/method.md §2.7).
+    ``min_cycles``: both must fit within ``max_cycles`` (docs/method.md §6.1).
     """
     mx = numerics.get("max_cycles")
     if mx is None:

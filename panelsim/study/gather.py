@@ -1,7 +1,7 @@
 """Gathering the per-case netCDF files of a sweep into one dataset along ``case``.
 
 Every case file is first checked against its case id and the config
-(:func:`panelsim.study.case_table.check_case_file`, docs/method.md §2.13), so a stale, copied or truncated
+(:func:`panelsim.study.case_table.check_case_file`, docs/method.md §8.2), so a stale, copied or truncated
 file never reaches ``sweep.nc``. Variables and coordinates carry CF-1.8 ``units`` and
 ``long_name`` from :data:`panelsim.io.VARIABLES`.
 """
@@ -23,7 +23,7 @@ REJECTIONS_LOG = "rejections.log"
 #: inputs kept as (case,) coordinates of the gathered dataset
 COORD_KEYS = ("Li", "A_star", "DC", "f", "N", "N_step", "m_star", "S_wp", "chord", "thickness",
               "rho")
-#: gait and section inputs (docs/method.md §6), (case,) coordinates when any case leaves the
+#: gait and section inputs (docs/method.md §3), (case,) coordinates when any case leaves the
 #: seed's gait; read from the file's case_json (a field at its seed default is not written there)
 GAIT_COORD_KEYS = ("heave", "phase_deg", "pitch_deg", "pivot", "section", "envelope_power")
 

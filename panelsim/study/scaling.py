@@ -23,7 +23,7 @@ covariance s^2 (X^T X)^-1, s^2 = RSS / (n - p). Only converged cases (``status_c
 reference resolution (N, N_step) enter the fits.
 
 The seed's printed coefficients (c1 = 0.536, c2 = 2.3, c3 = 4.551, c4 = 17.08, c5 = 16.86) are kept
-beside the fitted ones. Note (docs/method.md §3): since w(k) >= 3/16 for every k, the
+beside the fitted ones. Note (docs/method.md §12.2): since w(k) >= 3/16 for every k, the
 printed c1, c2 give C_T/DC <= 0.105, while the seed's own worked cases report C_T/DC between 0.67
 and 2.22 -- the printed thrust coefficients cannot reproduce the seed's own data. Garrick's linear
 theory for pitching about the leading edge gives C_T = (pi^3/8)(3/4 - w(k)), i.e.
@@ -50,7 +50,7 @@ GARRICK_C1 = 3.0 * math.pi ** 3 / 32.0
 GARRICK_C2 = math.pi ** 3 / 8.0
 SEED_NOTE = ("The seed's printed c1 = 0.536, c2 = 2.3 cannot reproduce the seed's own C_T/DC values: "
              "w(k) >= 3/16 for all k, so they give C_T/DC <= 0.105, while the seed's worked cases "
-             "report C_T/DC = 0.67-2.22 (docs/method.md §3). Fitted coefficients are reported beside the "
+             "report C_T/DC = 0.67-2.22 (docs/method.md §12.2). Fitted coefficients are reported beside the "
              "printed ones; no match is forced. Garrick's theory gives c1 = 3 pi^3/32, c2 = pi^3/8.")
 
 

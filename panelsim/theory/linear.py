@@ -10,7 +10,7 @@ analytical results with :mod:`numpy` and :mod:`scipy.special`:
   seed's normalisation (eq. ``coeffs``).
 * :func:`garrick_coefficients`, :func:`garrick_efficiency`, :func:`theodorsen_loads`,
   :func:`theodorsen_lift` -- the same linear theory for any heave + pitch about any pivot with a
-  phase (docs/method.md §4 and §6).
+  phase (docs/method.md §11 and §3).
 * :func:`wagner_function` (exact) and :func:`wagner_jones` (R.T. Jones 1938 approximation) --
   Wagner's (1925) indicial lift function.
 * :func:`vandevooren_nodes`, :func:`vandevooren_surface_cp`, :func:`vandevooren_cl` -- the exact

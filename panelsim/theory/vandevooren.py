@@ -1,6 +1,6 @@
 r"""Exact steady potential flow about a Van de Vooren airfoil (Van de Vooren & de Jong 1970; Katz &
 Plotkin, *Low-Speed Aerodynamics*, 2nd ed., sect. 6.7), used to verify the panel method
-(docs/method.md §4).  Re-exported by :mod:`panelsim.theory`.
+(docs/method.md §11).  Re-exported by :mod:`panelsim.theory`.
 """
 from __future__ import annotations
 

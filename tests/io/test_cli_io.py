@@ -144,7 +144,7 @@ def test_cycle_settings_that_cannot_converge_exit_2(tmp_path, capsys, extra, par
     assert not out.exists()
 
 
-# ---- units and long_name on every variable and coordinate (docs/method.md §2.13) -----------------
+# ---- units and long_name on every variable and coordinate (docs/method.md §8.2) -----------------
 def _case_files(tmp_path):
     import panelsim
     from panelsim import io

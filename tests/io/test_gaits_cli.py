@@ -1,4 +1,4 @@
-"""Gait and section fields on the cases and the CLI (docs/method.md §6): bad input names the
+"""Gait and section fields on the cases and the CLI (docs/method.md §3): bad input names the
 field (exit 2, one line, no file), a gait file is checked at construction, id suffixes, and the
 new variables in the output file."""
 import math

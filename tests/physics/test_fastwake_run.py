@@ -10,7 +10,7 @@ panelsim.flow.wake.WakeState.freeze_far_wake) must reproduce the exact direct co
 Reduced resolution N = N_step = 40 so that the direct reference fits in CI (~50 s on 2 cores;
 ~3 min under load with numba's default OpenMP layer unless OMP_WAIT_POLICY=passive). The
 errors measured for freeze_distance = 5 ... 40 c at N = 40 and N = 150 are tabulated in
-docs/method.md §2.11: at N = 40 the default (15 c) is within ~5e-5, with margin; the prescribed
+docs/method.md §4.7: at N = 40 the default (15 c) is within ~5e-5, with margin; the prescribed
 case is the sensitive one at N = 150, where 30 c is the shortest distance found within 2e-4.
 """
 import numpy as np

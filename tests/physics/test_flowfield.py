@@ -76,7 +76,7 @@ def _chord_line(ds, xc, h):
 def test_heaving_naca0012_field_vanishes_inside_the_body():
     """The same Dirichlet check for a heaving NACA 0012 pitched about x_p = c/4: the rebuilt field
     vanishes on the chord line of the body where the solver placed it (heave h, pivot,
-    docs/method.md §6). Measured max |u| / U on 0.1 <= x/c <= 0.8: 0.0045 at N = 60 and 0.0014
+    docs/method.md §3). Measured max |u| / U on 0.1 <= x/c <= 0.8: 0.0045 at N = 60 and 0.0014
     at N = 120 (falling with N, as the teardrop's); the bound 0.01 leaves a factor 7 for the
     discretisation error and must still fall with N. The chord line of the un-heaved body (where
     the old rebuild put a teardrop) is h = 0.1 c away, outside the body: 0.38 U there (bound

@@ -1,4 +1,4 @@
-"""Other gaits (docs/method.md §6): the seed is unchanged through the new fields, the power splits
+"""Other gaits (docs/method.md §3): the seed is unchanged through the new fields, the power splits
 into heave and pitch parts, small motions superpose, and a heaving swimmer reaches the
 thrust-drag balance."""
 import math

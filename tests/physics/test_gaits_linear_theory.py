@@ -1,4 +1,4 @@
-"""Other gaits against linear theory nobody here wrote (docs/method.md §6): Garrick's (1936) mean
+"""Other gaits against linear theory nobody here wrote (docs/method.md §3): Garrick's (1936) mean
 thrust and power for heave, pitch about the quarter and the mid-chord, and heave + LE pitch at
 90 degrees; Theodorsen's (1935) lift amplitude and phase for heave and mid-chord pitch.
 
@@ -59,7 +59,7 @@ def _garrick_table(name):
 # N = 150 for C_d0 ~ 6.6e-4, second order in 1/N), the same for every gait, which makes relative
 # errors meaningless where the reference crosses zero (mid-chord pitch, C_T = -0.27 at k = 0.5).
 # Power errors are relative: the TE-panel factor 0.4 leaves a ~+6 % offset that does not vanish
-# with N (docs/method.md §4), as for LE pitch.  Measured (Delta C_T range; C_P error range):
+# with N (docs/method.md §11), as for LE pitch.  Measured (Delta C_T range; C_P error range):
 #   heave     N=150: -0.11..-0.04; +7.3..+11.9 %   N=300: -0.01..+0.05; +6.0..+8.3 %
 #   pitch .25 N=150: -0.11..-0.09; +8.1..+10.6 %   N=300: -0.02..-0.01; +6.4..+7.3 %
 #   pitch .5  N=150: -0.22..-0.13; +8.5..+9.9 %    N=300: -0.10..-0.04; +6.1..+8.3 %

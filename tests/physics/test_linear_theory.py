@@ -48,8 +48,8 @@ def test_wagner_indicial_lift():
     assert np.all(np.diff(after) > -1e-6)
 
 
-# docs/method.md §4: against Garrick the scheme converges at first order in 1/N, slower for
-# power; the TE-panel factor 0.4 (docs/method.md §2.2) leaves a ~+5 % power offset that does not vanish with N (0.2 -> -2 %,
+# docs/method.md §11: against Garrick the scheme converges at first order in 1/N, slower for
+# power; the TE-panel factor 0.4 (docs/method.md §4.2) leaves a ~+5 % power offset that does not vanish with N (0.2 -> -2 %,
 # 1.0 -> +15 %). Amplitudes keep St = A* k = 0.05 so nonlinear terms stay below ~4 % and the
 # numerical zero-incidence drag of the thick section (C_d0 ~ 6.6e-4 at N = 150, second order
 # in 1/N) is < 5 % of the thrust. Measured errors (C_T, C_P) at N = 150:

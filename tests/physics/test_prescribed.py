@@ -1,5 +1,5 @@
 """Prescribed-motion physics: Kelvin's theorem and convergence under refinement
-(docs/method.md §2.3, §4)."""
+(docs/method.md §4.4, §11)."""
 import math
 
 import numpy as np
@@ -70,7 +70,7 @@ def test_kelvin_contour_integral_of_velocity_field():
 
 
 def test_refinement_doubling_changes_ct_cp_less_than_two_percent():
-    """Refinement (the seed's discretisation criterion, docs/method.md §4): A* = 0.5, k = 1,
+    """Refinement (the seed's discretisation criterion, docs/method.md §11): A* = 0.5, k = 1,
     N = N_step = 150 vs 300 over 4 cycles (last-cycle means)."""
     out = {}
     for n in (150, 300):

@@ -243,7 +243,7 @@ def test_every_school_field_is_checked(cls, kw, name):
 
 
 def test_frozen_far_wake_nodes_are_pushed_out_of_another_body():
-    """A leader whose wake freezes 0.3 c behind its TE (fast wake, §2.11) and a towed follower
+    """A leader whose wake freezes 0.3 c behind its TE (fast wake, §4.7) and a towed follower
     0.5 c behind: frozen nodes stand still while the follower swims through them. No node of the
     leader's wake, frozen or not, may be inside the follower after the push-out of any step
     (a vortex inside a body breaks its Dirichlet condition), and frozen nodes were moved."""

@@ -31,7 +31,7 @@ def test_vandevooren_lift_and_pressure_converge_first_order():
         cp_errs.append(_cp_error(ds, ref))
         # the pressure integral and Kutta-Joukowski agree to the same order
         assert ds.C_l_kutta_joukowski.item() == pytest.approx(ds.C_l.item(), rel=3 * errs[-1])
-    # measured: 2.2 %, 1.2 %, 0.60 %, 0.31 % (docs/method.md §4: ~1 % at N = 100, first order)
+    # measured: 2.2 %, 1.2 %, 0.60 %, 0.31 % (docs/method.md §11: ~1 % at N = 100, first order)
     assert errs[1] < 0.015 and errs[3] < 0.004
     order = np.polyfit(np.log([50, 100, 200, 400]), np.log(errs), 1)[0]
     assert -1.3 < order < -0.8

@@ -1,4 +1,4 @@
-"""Self-propelled swimmer (docs/method.md §2.7): balance at steady state, similarity, start
+"""Self-propelled swimmer (docs/method.md §6.1): balance at steady state, similarity, start
 independence, and the stored flow snapshots."""
 import numpy as np
 import pytest
@@ -41,7 +41,7 @@ def test_steady_state_balance(converged_li04):
 
 def test_start_independence(converged_li04):
     """The steady state does not depend on the initial speed (0.1 m/s vs the Garrick-based
-    estimate): Ubar and CoT agree within 0.2 % (docs/method.md §2.8). At Li = 0.4 the 1e-4
+    estimate): Ubar and CoT agree within 0.2 % (docs/method.md §6.2). At Li = 0.4 the 1e-4
     criterion bounds the remaining speed error to ~|C_T,net|/Li ~ 2.5e-4 of Ubar."""
     b = panelsim.simulate(panelsim.SwimmerCase(Li=0.4, A_star=0.7, DC=1.0, f=1.0, u0="scaling",
                                                **LOW))

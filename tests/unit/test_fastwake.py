@@ -1,5 +1,5 @@
 """Fast wake evaluation (panelsim.flow.fastwake) against the direct sums of panelsim.kernels
-(docs/method.md §2.10).
+(docs/method.md §4.6).
 
 Accuracy: relative rms error of wake velocities <= 1e-3 and of body potentials <= 1e-4, on random
 clustered point sets and on a realistic (reverse Karman street, rolled-up) wake; frozen-prefix

@@ -265,7 +265,7 @@ def test_a_star_from_the_motion():
     z = m.h - 0.75 * c * np.sin(m.theta)
     np.testing.assert_array_equal(trailing_edge_z(g, tt, c), z)
     assert a_star_of_gait(g, c) == pytest.approx(np.ptp(z) / c, abs=1e-10)
-    # burst-and-coast: the envelope peaks at 0.98, so A* < nominal (seed, docs/method.md §2.6)
+    # burst-and-coast: the envelope peaks at 0.98, so A* < nominal (seed, docs/method.md §3.1)
     assert 0.95 < a_star_of_gait(PitchKinematics(0.7, 1.0, DC=0.5), c) / 0.7 < 0.99
 
 

@@ -64,7 +64,7 @@ def test_intermittent_signal(DC):
     for tj in (kin.T_cycle, kin.T_cycle + kin.T_burst):
         a, b = kin(tj - 1e-7), kin(tj + 1e-7)
         assert abs(a[0] - b[0]) < 1e-9 and abs(a[1] - b[1]) < 1e-5
-    # peak pitch of the enveloped signal ~0.98 theta_0 (docs/method.md §2.6)
+    # peak pitch of the enveloped signal ~0.98 theta_0 (docs/method.md §3.1)
     assert th.max() / kin.theta0 == pytest.approx(0.98, abs=0.01)
 
 

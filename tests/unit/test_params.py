@@ -137,7 +137,7 @@ def test_case_numerics_are_derived_from_numerics():
 
 
 def test_freeze_distance_has_one_default_of_15_chords():
-    # docs/method.md §2.11: the study's value; swimmer Ubar, CoT within 2e-5 of 30 c
+    # docs/method.md §4.7: the study's value; swimmer Ubar, CoT within 2e-5 of 30 c
     assert Numerics().freeze_distance == 15.0
     assert SwimmerCase().freeze_distance == PrescribedCase().freeze_distance == 15.0
     assert SwimmerCase().numerics().freeze_distance == 15.0

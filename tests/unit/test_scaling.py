@@ -9,9 +9,9 @@ from panelsim.study import normalise, scaling
 def test_wake_function_limits_and_garrick():
     k = np.logspace(-2, 3, 200)
     w = scaling.wake_function(k)
-    assert np.all(w >= 3 / 16 - 1e-9)                    # w(k) >= 3/16 (docs/method.md §2.12)
+    assert np.all(w >= 3 / 16 - 1e-9)                    # w(k) >= 3/16 (docs/method.md §8.3)
     assert w[-1] == pytest.approx(3 / 16, rel=1e-4)
-    # with the seed's printed c1, c2 the thrust law can never exceed 0.105 (docs/method.md §3)
+    # with the seed's printed c1, c2 the thrust law can never exceed 0.105 (docs/method.md §12.2)
     assert np.max(scaling.ct_cont(k, 0.536, 2.3)) < 0.106
     # Garrick's pitch-about-LE thrust in the seed's normalisation
     assert scaling.ct_cont(1e3, scaling.GARRICK_C1, scaling.GARRICK_C2) == \
@@ -132,7 +132,7 @@ def test_scaling_dataset_on_exact_law():
     assert "SIMULATED" in ds["CoT_scale"].attrs["long_name"]
     assert "PREDICTED" in ds["CoT_scale_pred"].attrs["long_name"]
     assert "cannot reproduce" in ds.attrs["seed_note"]
-    # the seed's thrust coefficients underpredict the speed badly (docs/method.md §3)
+    # the seed's thrust coefficients underpredict the speed badly (docs/method.md §12.2)
     assert np.nanmax(ds["R_U_seed"].values[fit]) < 0.6
 
 

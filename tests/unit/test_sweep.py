@@ -119,7 +119,7 @@ def test_schema_ranges_agree_with_params_RANGES():
         if not math.isinf(hi):
             assert num[name].get("maximum" if hi_inc else "exclusiveMaximum") == hi, name
     # schema defaults are SwimmerCase's defaults, and for the numerical settings Numerics' (the
-    # one place they are defined, e.g. freeze_distance = 15 chords, docs/method.md §2.11)
+    # one place they are defined, e.g. freeze_distance = 15 chords, docs/method.md §4.7)
     fields = {f.name: f.default for f in dataclasses.fields(SwimmerCase)}
     numerics = {f.name: f.default for f in dataclasses.fields(Numerics)}
     for name, sub in num.items():
@@ -244,7 +244,7 @@ def test_case_file_is_checked_against_its_id_and_the_config(tmp_path):
     (a, ra), (b, rb) = rows.items()
     good = _case_file(tmp_path / f"{a}.nc", swimmer_case(ra, num), a)
     check_case_file(good, a, swimmer_case(ra, num))
-    # another case's file copied over this one (docs/method.md §2.13)
+    # another case's file copied over this one (docs/method.md §8.2)
     with pytest.raises(CaseFileError, match=f"{b}.*does not match case {b}") as exc:
         check_case_file(good.rename(tmp_path / f"{b}.nc"), b, swimmer_case(rb, num))
     assert "Li=0.4" in str(exc.value) and "\n" not in str(exc.value)
@@ -270,7 +270,7 @@ def test_case_file_is_checked_against_its_id_and_the_config(tmp_path):
 
 
 def test_case_json_is_compared_both_ways(tmp_path):
-    """Issue 20 §2: an input missing from the file, or one the file has and the case has not, is
+    """Issue 20 §1.3: an input missing from the file, or one the file has and the case has not, is
     a mismatch -- except a later field (LATER_FIELDS) at its seed default, which as_dict leaves
     out by design (a file that writes it out is the same case)."""
     import xarray as xr
@@ -296,7 +296,7 @@ def test_case_json_is_compared_both_ways(tmp_path):
 
 
 def test_case_file_coordinates_are_compared_with_the_case(tmp_path):
-    """Issue 20 §2: a DC 0.5 file carrying DC 0.7's case_hash, case_id and case_json is refused
+    """Issue 20 §1.3: a DC 0.5 file carrying DC 0.7's case_hash, case_id and case_json is refused
     by its own coordinates (the values gather puts into sweep.nc)."""
     import xarray as xr
     num = {"N": 20, "N_step": 20, "tolerance": 0.01}
@@ -344,7 +344,7 @@ def test_command_line_numerics_win_over_the_preset(raw_config):
     assert eff["results_dir"] == "results/quick"
 
 
-# ---- gaits and sections in sweep blocks (docs/method.md §6) ----------------------------------
+# ---- gaits and sections in sweep blocks (docs/method.md §3) ----------------------------------
 STUDY = REPO / "studies" / "heave_pitch.yaml"
 
 
@@ -405,7 +405,7 @@ def test_bad_gait_values_name_key_and_allowed(block, key, allowed):
 
 def test_example_study_config():
     """studies/heave_pitch.yaml validates and expands to its 12 cases (3 phases x 2 h0 x 2 DC)
-    with unique ids, each reaching A* = 0.5 with theta0 solved for (docs/method.md §6)."""
+    with unique ids, each reaching A* = 0.5 with theta0 solved for (docs/method.md §3)."""
     from panelsim.motion.case_gait import case_a_star
     with open(STUDY) as fh:
         eff = effective_config(yaml.safe_load(fh))

@@ -86,7 +86,7 @@ def test_wake_function_limits():
     assert abs(garrick_wake_function(1e3) - 3 / 16) < 1e-5
     ks = np.logspace(-3, 3, 200)
     w = garrick_wake_function(ks)
-    # docs/method.md §4 claim: w(k) >= 3/16 for every k (so c1 - c2 w <= c1 - 3 c2/16)
+    # docs/method.md §11 claim: w(k) >= 3/16 for every k (so c1 - c2 w <= c1 - 3 c2/16)
     assert np.all(w > 3 / 16)
     # k -> 0: w ~ (F - |C|^2)/(pi k)^2 ~ 1/(2 k)  (F - |C|^2 ~ pi k_T/2 with k_T = pi k);
     # relative correction O(k ln^2 k), measured 3.4e-4 at k = 1e-4: tolerance 2e-3
@@ -134,7 +134,7 @@ def test_garrick_quasi_steady_limit_no_thrust():
 
 
 def test_garrick_le_thrust_equals_notes_closed_form():
-    # docs/method.md §2.12: C_T = (pi^3/8)(3/4 - w(k)).  garrick_pitch_le_thrust goes through the general
+    # docs/method.md §8.3: C_T = (pi^3/8)(3/4 - w(k)).  garrick_pitch_le_thrust goes through the general
     # heave+pitch expressions at a = -1; garrick_wake_function is the seed's formula.  Agreement to
     # round-off (1e-11 relative; the 1/k^2 terms cancel, costing a few digits at k = 0.01).
     ks = np.logspace(-2, 2, 81)

@@ -1,7 +1,7 @@
 """A fast synthetic stand-in for panelsim.simulate, used by workflow tests (never by the study).
 
 Results follow the scaling laws exactly with the coefficients below (so fits can be checked),
-in the per-case netCDF layout of panelsim.io (docs/method.md §2.13). Environment hooks:
+in the per-case netCDF layout of panelsim.io (docs/method.md §8.2). Environment hooks:
   PANELSIM_FAKE_FAIL=<case id>[,<case id>]         raise SolverDivergenceError for those cases
   PANELSIM_FAKE_UNCONVERGED=<case id>[,...]         return converged = 0, status_code = 1
   PANELSIM_FAKE_CRASH=<case id>[,...]               raise RuntimeError (a bug: the job must fail)

@@ -38,7 +38,7 @@ def _error_lines(out):
      "config key generic_figures.cot_vs_speed.line: value 'colour' not allowed"),
 ], ids=["no-results_dir", "seed-folder", "line-colour"])
 def test_generic_study_errors_stop_the_dry_run(workdir, change, key):
-    """Issue 20 §2: a generic study names its own folder (not the seed's `results`), and its
+    """Issue 20 §1.3: a generic study names its own folder (not the seed's `results`), and its
     figure options are checked at -n, not by a KeyError in the figure job after the cases."""
     study = yaml.safe_load((REPO / "studies" / "heave_pitch.yaml").read_text())
     for k, v in change.items():
@@ -62,7 +62,7 @@ def test_generic_study_errors_stop_the_dry_run(workdir, change, key):
     ("school={tandem: 5}", "config key school.tandem: value 5 not allowed"),
 ], ids=["null", "N", "tandem"])
 def test_school_study_errors_are_one_line(workdir, override, key):
-    """Issue 20 §2: one line naming the key, its value and what is allowed (not a jsonschema
+    """Issue 20 §1.3: one line naming the key, its value and what is allowed (not a jsonschema
     dump of 11-164 lines, nor a TypeError for `school: null` in the study's file)."""
     if override is None:
         (workdir / "null.yaml").write_text("school: null\n")

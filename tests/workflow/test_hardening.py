@@ -125,7 +125,7 @@ def test_truncated_case_file_is_rejected_and_resimulated(run):
 
 
 def test_rejected_case_is_remade_by_a_targeted_run(run):
-    """Issue 20 §2: another gait's file without a case_hash (a heave case's case_json over a
+    """Issue 20 §1.3: another gait's file without a case_hash (a heave case's case_json over a
     pitching case) is rejected (keys compared both ways), and the next run of the *targeted*
     command `snakemake -j2 res/sweep.nc` re-makes the case -- not "Nothing to be done"."""
     import json

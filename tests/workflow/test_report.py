@@ -46,7 +46,7 @@ def test_captions_are_valid_restructuredtext():
 
 
 def test_readme_documents_the_quick_presets_report_command():
-    """Issue 20 §2: the README's report command for the quick preset names the preset (the
+    """Issue 20 §1.3: the README's report command for the quick preset names the preset (the
     command test_figures.py::test_quick_report runs after `snakemake -j2 --config preset=quick`)."""
     readme = (REPO / "README.md").read_text()
     assert "snakemake --report report.html --config preset=quick" in readme

@@ -50,7 +50,7 @@ def _with(numerics, over):
 
 RUN_NUMERICS = {
     "base": dict(NUMERICS),
-    # U(t) from the seed's start: the plain coupling, never speed restarts (docs/method.md §2.7)
+    # U(t) from the seed's start: the plain coupling, never speed restarts (docs/method.md §6.1)
     "velocity": _with(NUMERICS, {"u0": FIG["velocity"].get("u0"), "acceleration": "none"}),
 }
 FLOW = FIG["flow"]

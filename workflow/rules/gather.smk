@@ -2,7 +2,7 @@
 
 
 rule check_cases:
-    """Every case file against its case id and the config (case_hash, docs/method.md §2.13),
+    """Every case file against its case id and the config (case_hash, docs/method.md §8.2),
     before gather runs -- so a bad file fails here, sweep.nc is left as it was, and the bad file
     is moved to cases/rejected/<case>.<timestamp>.rejected.nc and named in
     cases/rejected/rejections.log, an input of gather: the next run, whatever its target,

@@ -3,7 +3,7 @@
 A bad file (unreadable, truncated, or holding another case) gives one line naming it in the log,
 is moved to cases/rejected/<case>.<timestamp>.rejected.nc and fails the job: gather does not run,
 sweep.nc keeps its content but is marked out of date, and the next run, whatever its target,
-re-simulates those cases (docs/method.md §2.13).
+re-simulates those cases (docs/method.md §8.2).
 """
 import sys
 from pathlib import Path

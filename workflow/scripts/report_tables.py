@@ -2,7 +2,7 @@
 
 The scaling-law table: the fitted c1..c5 with standard errors beside the seed's printed values
 and Garrick's theory, the fit quality and the largest deviations of R_U and R_CoT
-(docs/method.md §2.12). Run statistics: cases, converged / not converged / failed, cycles, time
+(docs/method.md §8.3). Run statistics: cases, converged / not converged / failed, cycles, time
 steps and wall times, from sweep.nc and the per-case benchmark files.
 """
 import csv

@@ -40,7 +40,7 @@ except (ParameterError, SolverDivergenceError) as exc:
     log.error("case %s %s -- recorded with status_code=2 (left out of fits)", cid, msg)
     ds = failed_case_dataset(case, msg)
 ds.attrs["case_id"] = cid
-# the identity of the file, checked before gathering (docs/method.md §2.13)
+# the identity of the file, checked before gathering (docs/method.md §8.2)
 ds.attrs["case_hash"] = case_hash(case)
 ds.attrs["workflow_wall_time"] = time.perf_counter() - t0
 write_dataset(annotate(ds), out)   # units and long_name on every known variable

@@ -52,7 +52,7 @@ dominates; near_cutoff=20 gives ~1e-4), ~1e-4 for velocities at body points with
 evaluation on one core, independent of the frozen wake's length.
 
 All lengths in metres, circulations and doublet strengths in m^2/s, velocities in m/s,
-potentials in m^2/s. Method notes: docs/method.md §2.10 (fast wake evaluator) and §2.11
+potentials in m^2/s. Method notes: docs/method.md §4.6 (fast wake evaluator) and §4.7
 (far-wake freezing).
 
 Modules

@@ -2,7 +2,7 @@
 
 Wake targets far from the body (beyond ``far_factor`` body radii) get the body's velocity from
 one expansion about the body's centre instead of a sum over its N panels, so the body-on-wake
-velocity costs O(N + M p) instead of O(N M) (docs/method.md §2.10).
+velocity costs O(N + M p) instead of O(N M) (docs/method.md §4.6).
 """
 from __future__ import annotations
 

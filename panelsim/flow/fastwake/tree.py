@@ -8,7 +8,7 @@
 * Expansions: multipole-to-local (:func:`_m2l`), local-to-local (:func:`_l2l`) and the Horner
   evaluation of a local expansion (:func:`_horner`), complex coordinate Z = x + i z.
 
-Method notes: docs/method.md §2.10. Lengths in metres, strengths in m^2/s.
+Method notes: docs/method.md §4.6. Lengths in metres, strengths in m^2/s.
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """The wake evaluator: dual-tree traversal of target and source trees, and :class:`FastWake`.
 
-See the package docstring for what is computed and the method; docs/method.md §2.10.
+See the package docstring for what is computed and the method; docs/method.md §4.6.
 """
 from __future__ import annotations
 
@@ -197,7 +197,7 @@ def tree_evaluate_serial(px, pz, t_start, t_end, t_child, t_cen, t_rad, subroots
 
 # ---------------------------------------------------------------------------- the evaluator
 class FastWake:
-    """Fast wake influence with a cached frozen far wake (docs/method.md §2.10).
+    """Fast wake influence with a cached frozen far wake (docs/method.md §4.6).
 
     Parameters
     ----------

@@ -8,7 +8,7 @@ fractions of the cycle after steady state) or ``panelsim.simulate(case,
 snapshot_cycle_fractions=...)``. The GIF is written with matplotlib's Pillow writer through
 :func:`panelsim.io.atomic_write`, the helper of every output: a temporary file in the target's
 folder moved into place, a new file with the umask's mode, an overwritten one keeping its mode,
-symlinks written through (docs/method.md §2.13).
+symlinks written through (docs/method.md §8.2).
 
 A GIF stores each frame's delay in whole 1/100 s (at least 1, at most 65535), and browsers and
 many viewers play delays under 2/100 s at 10 frames per second; ``fps`` is therefore limited to

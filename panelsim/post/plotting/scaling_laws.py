@@ -1,6 +1,6 @@
 """Figures of the scaling laws: cycle-averaged C_T and C_P vs k (seed fig. ``Ct_Cp_unscaled``),
 the fitted thrust law and R_U (``Ct_and_Cp``), and the fitted power plane and R_CoT
-(``Scaling_vs_simulation``); fits and normalisation as in docs/method.md §2.12."""
+(``Scaling_vs_simulation``); fits and normalisation as in docs/method.md §8.3."""
 from __future__ import annotations
 
 import matplotlib

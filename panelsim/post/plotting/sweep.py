@@ -3,7 +3,7 @@ the mechanism behind the duty-cycle trends (``mechanism``).
 
 Sweep-based figures use the converged cases at the sweep's reference resolution
 (:func:`panelsim.study.scaling.reference_mask`); the normalised quantities (CoT-hat, eta-hat, the
-optimal DC) follow docs/method.md §2.12.
+optimal DC) follow docs/method.md §8.3.
 """
 from __future__ import annotations
 
