@@ -1,7 +1,7 @@
-"""Verification of the boundary layer (panelsim.flow.boundary_layer, issue 23 §1.2).
+"""Verification of the boundary layer (panelsim.flow.boundary_layer, issue 23 §1).
 
 Thwaites' method with lambda_sep = -0.09 has known errors that are the method's, not bugs
-(docs/method.md §11): theta on a flat plate is 1 % thick (0.45 in place of Blasius' 0.441), so
+(docs/method.md §4): theta on a flat plate is 1 % thick (0.45 in place of Blasius' 0.441), so
 with Cebeci & Bradshaw's l(0) = 0.220 (Blasius' own value) c_f sqrt(Re_x) = 2 (0.22)/sqrt(0.45)
 = 0.656, 1.2 % below Blasius' 0.664; Howarth's flow separates at x/L = 1 - 2.2^(-1/6) = 0.1231
 (exact 0.1198, +2.7 %); the cylinder at 103.1 deg (exact 104.5); Hiemenz' stagnation flow has
