@@ -1,4 +1,4 @@
-"""Inputs read as the user wrote them (issue 20 §11): one YAML loader (exponent floats are numbers,
+"""Inputs read as the user wrote them (issue 20 §4): one YAML loader (exponent floats are numbers,
 duplicate keys an error), huge numbers a ParameterError, gait files decoded and range-checked,
 an output that is an input refused."""
 import copy

@@ -1,4 +1,4 @@
-"""Messages (issue 20 §3): a wall-image collision names the wall, a towed foil's frequency is
+"""Messages (issue 20 §6): a wall-image collision names the wall, a towed foil's frequency is
 named k, an empty config says so, a school swimmer that cannot converge is refused as by
 ``run``, and --gait-file with --A-star is refused."""
 import math

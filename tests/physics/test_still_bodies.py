@@ -1,4 +1,4 @@
-"""Bodies that do not move (issue 20 §12.2): a lone still body is refused before running (exit 2
+"""Bodies that do not move (issue 20 §3): a lone still body is refused before running (exit 2
 naming pitch_deg, heave or the gait file; a sweep at validation); in a school it is allowed, its
 forces and power reported, its own-amplitude coefficients NaN with a comment saying why."""
 import copy

@@ -1,6 +1,6 @@
 """panelsim.numba_cache: Numba's caches of panelsim's kernels live in a folder named by a digest
 of the package's sources, whichever folder Numba uses, so a cache made from other sources is
-never loaded (issue 20 §1.2).
+never loaded (issue 20 §1).
 
 The end-to-end tests copy the package to a temporary folder, run a kernel there in a fresh
 process, edit a callee that lives in another module than its caller (Numba checks a cache

@@ -1,4 +1,4 @@
-"""Study configs (issue 20 §1.3): a generic study names its own folder, every option is checked
+"""Study configs (issue 20 §2): a generic study names its own folder, every option is checked
 before any job, and the school study's errors are one line naming the key, its value and what
 is allowed."""
 import copy

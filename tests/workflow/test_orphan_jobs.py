@@ -1,4 +1,4 @@
-"""Jobs of a killed Snakemake run (issue 20 §1.3): after SIGKILL of Snakemake its simulate jobs keep
+"""Jobs of a killed Snakemake run (issue 20 §2): after SIGKILL of Snakemake its simulate jobs keep
 running. The next run must not remove the lock and simulate the same cases beside them: each
 simulate job keeps a pid file in <results>/jobs/ while it runs, and a run refuses to start while
 one names a live process on this host, naming the jobs. A `sleep` stands in for an orphan."""
