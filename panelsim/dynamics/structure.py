@@ -32,6 +32,7 @@ loosely coupled step diverges.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -41,6 +42,9 @@ from ..theory.typical_section import added_heave_mass, added_pitch_inertia
 
 #: d q_n / d v_n and d v_n / d q̈_n of the BDF2 step
 BDF2_GAIN = 2.0 / 3.0
+#: beyond these the body has diverged: a pitch of 80 degrees, a heave of 50 chords
+MAX_PITCH = math.radians(80.0)
+MAX_HEAVE_CHORDS = 50.0
 
 
 @dataclass(frozen=True)
@@ -158,40 +162,49 @@ class PassiveBody:
 
     pitch, heave : :class:`Oscillator` or None (None: that motion is the gait's, prescribed).
     The gait's pitch drives the spring's base; with a free heave the gait's heave must be zero.
+
+    The pitch's unknown is the spring's deflection φ = θ − θ_b: θ = θ_b + φ and θ̇ = θ̇_b + φ̇
+    with the gait's exact θ_b, θ̇_b, so a stiff spring (φ → 0) moves the body exactly as the rigid
+    gait does; only the deflection carries the integrator's error.
     """
 
     def __init__(self, pitch: Oscillator | None, heave: Oscillator | None, dt, *, rho, chord,
                  speed_scale, tolerance=1e-10, max_iterations=50, z0=0.0, added_coupling=0.0):
-        self.pitch, self.heave, self.dt = pitch, heave, dt
+        self.pitch, self.heave, self.dt, self.chord = pitch, heave, dt, chord
         self.added_coupling = added_coupling    # the fluid's dL/d(theta'') = dM/d(z''), first guess
         self.tolerance, self.max_iterations = tolerance, max_iterations
         # the equations' scales: moment rho U^2 c^2, force rho U^2 c (U: the larger of the
         # speed and f c), so the convergence test is relative to the fluid's loads
         q = rho * speed_scale ** 2
-        self.scale = np.array([q * chord * chord] * (pitch is not None) + [q * chord] * (heave is not None))
-        self.theta = DofState()
+        self.scale = np.array([q * chord * chord] * (pitch is not None)
+                              + [q * chord] * (heave is not None))
+        self.deflection = DofState()      # the spring's, φ = θ − θ_b
         self.z = DofState(q=z0)
         self.stats = CouplingStats()
         self._started = False
         self._a_prev = None       # the accelerations of the step before the last
         self._jacobian = None     # Broyden's Jacobian at the end of the last step
 
-    def _motion(self, theta: DofState, z: DofState, base):
-        return RealisedMotion(z.q, z.v, z.a, theta.q, theta.v, theta.a, float(base.theta),
-                              float(base.theta_dot))
+    def _free(self):
+        return [s for s, o in ((self.deflection, self.pitch), (self.z, self.heave)) if o is not None]
+
+    def _motion(self, phi: DofState, z: DofState, base):
+        return RealisedMotion(z.q, z.v, z.a, float(base.theta) + phi.q,
+                              float(base.theta_dot) + phi.v, float(base.theta_ddot) + phi.a,
+                              float(base.theta), float(base.theta_dot))
 
     def _trial_states(self, a, base):
         i = 0
         if self.pitch is not None:
-            theta = self.theta.advance(a[i], self.dt)
+            phi = self.deflection.advance(a[i], self.dt)
             i += 1
         else:
-            theta = _prescribed(base.theta, base.theta_dot, base.theta_ddot)
+            phi = DofState()
         if self.heave is not None:
             z = self.z.advance(a[i], self.dt)
         else:
             z = _prescribed(base.h, base.h_dot, base.h_ddot)
-        return theta, z
+        return phi, z
 
     def step(self, solve, base):
         """One coupled step. solve(motion, commit, push_out) -> StepOutput solves the flow for a
@@ -200,29 +213,27 @@ class PassiveBody:
         spring's base, the prescribed parts). Returns (StepOutput, RealisedMotion) of the
         converged state."""
         if not self._started:
-            # the first step starts on the drive: theta = theta_b, and the heave at z0, at rest
+            # the first step starts on the drive, the spring relaxed and the heave at z0, at rest
             self._started = True
-            self.theta = _prescribed(base.theta, base.theta_dot, base.theta_ddot)
-            self.z = DofState(self.z.q, 0.0, 0.0)
-            theta = self.theta
             z = self.z if self.heave is not None else _prescribed(base.h, base.h_dot, base.h_ddot)
-            motion = self._motion(theta, z, base)
+            motion = self._motion(self.deflection, z, base)
             self.stats.iterations.append(1)
             return solve(motion, False, True), motion
         first = [True]
 
         def evaluate(a):
-            theta, z = self._trial_states(a, base)
-            motion = self._motion(theta, z, base)
+            phi, z = self._trial_states(a, base)
+            motion = self._motion(phi, z, base)
             out = solve(motion, False, first[0])
             first[0] = False
             R = []
-            if self.pitch is not None:
-                R.append(residual(self.pitch, theta, float(base.theta), float(base.theta_dot),
-                                  out.moment))
+            if self.pitch is not None:   # I θ̈ + D φ̇ + K φ − M
+                p = self.pitch
+                R.append(p.inertia * motion.theta_ddot + p.damping * phi.v + p.stiffness * phi.q
+                         - out.moment)
             if self.heave is not None:
                 R.append(residual(self.heave, z, 0.0, 0.0, out.loads.fz))
-            return np.array(R), (out, motion, theta, z)
+            return np.array(R), (out, motion, phi, z)
 
         if self._jacobian is None:
             J0 = np.diag([jacobian_estimate(o, self.dt) for o in (self.pitch, self.heave)
@@ -231,18 +242,35 @@ class PassiveBody:
                 J0[0, 1] = J0[1, 0] = self.added_coupling
         else:                        # the last step's: the problem changes little over dt
             J0 = self._jacobian
-        a, (out, motion, theta, z), n, self._jacobian = solve_coupled_step(
+        a, (out, motion, phi, z), n, self._jacobian = solve_coupled_step(
             evaluate, self._initial_guess(), J0, self.tolerance, self.max_iterations, self.scale)
-        self._a_prev = np.array([s.a for s, o in ((self.theta, self.pitch), (self.z, self.heave))
-                                 if o is not None])
-        self.theta, self.z = theta, z
+        self._a_prev = np.array([s.a for s in self._free()])
+        self.deflection, self.z = phi, z
+        self._check_bounded(motion)
         self.stats.iterations.append(n)
         return out, motion
 
+    def _check_bounded(self, motion):
+        """A spring too soft for its load (static divergence, flutter) drives the body beyond
+        what the section and the panel method can take: stop with one line naming the
+        parameters."""
+        if self.pitch is not None and not abs(motion.theta) < MAX_PITCH:
+            p = self.pitch
+            raise SolverDivergenceError(
+                f"the torsional spring diverged: |theta| = {math.degrees(abs(motion.theta)):.0f} "
+                f"deg > {math.degrees(MAX_PITCH):.0f} deg (torsion_stiffness={p.stiffness:.4g}, "
+                f"torsion_damping={p.damping:.4g}, pitch_inertia={p.inertia:.4g}): too soft for "
+                "its load (static divergence or flutter)")
+        if self.heave is not None and not abs(self.z.q) < MAX_HEAVE_CHORDS * self.chord:
+            h = self.heave
+            raise SolverDivergenceError(
+                f"the free heave diverged: |z| = {abs(self.z.q) / self.chord:.3g} c > "
+                f"{MAX_HEAVE_CHORDS:g} c (heave_mass={h.inertia:.4g}, heave_stiffness="
+                f"{h.stiffness:.4g}, heave_damping={h.damping:.4g})")
+
     def _initial_guess(self):
         """The accelerations extrapolated linearly from the last two steps."""
-        a = np.array([s.a for s, o in ((self.theta, self.pitch), (self.z, self.heave))
-                      if o is not None])
+        a = np.array([s.a for s in self._free()])
         return a if self._a_prev is None else 2.0 * a - self._a_prev
 
 

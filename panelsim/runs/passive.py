@@ -70,10 +70,25 @@ def _trapezoid(y, t):
 
 def realised_a_star(rec, t0, t1, chord, pivot):
     """Peak-to-peak trailing-edge excursion of the realised motion over [t0, t1] / chord:
-    z_TE = h − (1 − pivot) c sin θ (panelsim.motion.gaits conventions)."""
-    inside = (rec["time"] >= t0 - 1e-9 * t1) & (rec["time"] <= t1 * (1 + 1e-9))
-    z_te = rec["h"][inside] - (1.0 - pivot) * chord * np.sin(rec["theta"][inside])
-    return float(np.ptp(z_te)) / chord
+    z_TE = h − (1 − pivot) c sin θ (panelsim.motion.gaits conventions). Each extreme is the
+    vertex of the parabola through the three samples around it, so a stiff spring's A* is
+    the gait's to ~1e-5 at 40 steps a cycle (the raw samples miss the peak by 3e-3)."""
+    t = rec["time"]
+    i0 = max(int(np.searchsorted(t, t0 - 1e-9 * t1)) - 1, 0)
+    i1 = int(np.searchsorted(t, t1 * (1 + 1e-9))) + 1
+    z_te = rec["h"][i0:i1] - (1.0 - pivot) * chord * np.sin(rec["theta"][i0:i1])
+    return (_extreme(z_te, 1.0) - _extreme(z_te, -1.0)) / chord
+
+
+def _extreme(y, sign):
+    """sign * max(sign * y), refined by a parabola through the extreme sample and its neighbours."""
+    i = int(np.argmax(sign * y))
+    if 0 < i < len(y) - 1:
+        a, b, c = sign * y[i - 1], sign * y[i], sign * y[i + 1]
+        curvature = a - 2.0 * b + c
+        if curvature < 0.0:
+            return sign * (b - (a - c) ** 2 / (8.0 * curvature))
+    return float(y[i])
 
 
 def dynamics_scalars(body, rec, t0, t1, case, U_ref):
