@@ -23,30 +23,35 @@ import panelsim  # noqa: E402
 from panelsim.theory import section_power, section_response  # noqa: E402
 
 RHO, CHORD, U, K = 1000.0, 0.07, 0.1, 1.0
-THETA0_DEG = 3.0          # base pitch amplitude (small: linear theory)
-H0 = 0.02                 # heave amplitude / c
+THETA_DEG = 4.0           # the body's pitch amplitude aimed at (small: linear theory)
+THETA0_DEG = 3.0          # the prescribed pitch under a free heave
 
 
 def cases():
     """(label, PrescribedCase keywords, typical-section keywords, what is compared)"""
     q = RHO * U ** 2 * CHORD ** 2
     out = []
-    for K_star, I_star in ((1.0, 0.0), (2.0, 0.0), (5.0, 0.0), (2.0, 0.1)):
+    for K_star, I_star in ((1.0, 0.0), (2.0, 0.0), (5.0, 0.0), (2.0, 0.1), (10.0, 0.1)):
+        # the base's amplitude such that the body pitches by about THETA_DEG
+        ratio = abs(section_response(K, 0.0, K_star=K_star, I_star=I_star, theta_b0=1.0).theta)
+        theta_b = min(THETA_DEG / ratio, 60.0)
         out.append((f"spring K*={K_star:g} I*={I_star:g}",
-                    dict(pitch_deg=THETA0_DEG, torsion_stiffness=K_star * q,
+                    dict(pitch_deg=theta_b, torsion_stiffness=K_star * q,
                          pitch_inertia=I_star * RHO * CHORD ** 4),
-                    dict(K_star=K_star, I_star=I_star, theta_b0=math.radians(THETA0_DEG)),
-                    "theta"))
+                    dict(K_star=K_star, I_star=I_star, theta_b0=math.radians(theta_b)), "theta"))
     for K_star in (2.0, 5.0):
+        per_h0 = abs(section_response(K, 0.0, K_star=K_star, h0=1.0).theta)
+        h0 = math.radians(THETA_DEG) / per_h0
         out.append((f"heave-driven pitch K*={K_star:g}",
-                    dict(heave=H0, pitch_deg=0.0, phase_deg=0.0, torsion_stiffness=K_star * q),
-                    dict(K_star=K_star, h0=H0), "theta"))
-    for m_star, Kh_star in ((1.0, 0.0), (0.1, 0.0), (1.0, 20.0)):
-        out.append((f"free heave m*={m_star:g} Kh*={Kh_star:g}",
+                    dict(heave=h0, pitch_deg=0.0, phase_deg=0.0, torsion_stiffness=K_star * q),
+                    dict(K_star=K_star, h0=h0), "theta"))
+    for m_star, Kh_star, Dh_star in ((1.0, 0.0, 0.0), (0.1, 0.0, 0.0), (1.0, 20.0, 3.0)):
+        out.append((f"free heave m*={m_star:g} Kh*={Kh_star:g} Dh*={Dh_star:g}",
                     dict(pitch_deg=THETA0_DEG, free_heave=True,
                          heave_mass=m_star * RHO * CHORD ** 2,
-                         heave_stiffness=Kh_star * RHO * U ** 2),
-                    dict(free_heave=True, m_star=m_star, Kh_star=Kh_star,
+                         heave_stiffness=Kh_star * RHO * U ** 2,
+                         heave_damping=Dh_star * RHO * U * CHORD),
+                    dict(free_heave=True, m_star=m_star, Kh_star=Kh_star, Dh_star=Dh_star,
                          theta_b0=math.radians(THETA0_DEG)), "h"))
     return out
 
