@@ -162,3 +162,28 @@ def test_a_diverging_spring_exits_3_naming_its_parameters(tmp_path):
     assert r.returncode == 3, r.stderr
     assert "torsion_stiffness=0.1" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert not out.exists()
+
+
+@pytest.mark.physics
+@pytest.mark.parametrize("K_star, I_star", [(2.0, 0.0), (5.0, 0.1)])
+def test_a_spring_responds_to_the_panel_methods_own_moment(K_star, I_star):
+    # the coupling and the integrator alone: the spring's response predicted from the rigid
+    # run's own dynamic moment Z = M / theta (first harmonics at the same N), i.e. Theodorsen's
+    # harmonic balance with the panel method's moment in place of his, (K - w^2 I - Z) theta =
+    # K theta_b; what is left is the deflection's O(dt^2) and the start-up transient's trace
+    from panelsim.runs.passive import first_harmonic
+
+    theta0 = 4.0
+    rigid = _towed(N=60, cycles=6, pitch_deg=theta0)
+    t, T = rigid.time.values, 1.0 / float(rigid.f)
+    t1 = t[-1]
+    Z = (first_harmonic(t, rigid.moment.values, t1 - T, t1)
+         / first_harmonic(t, rigid.theta.values, t1 - T, t1))
+    w = 2.0 * math.pi * float(rigid.f)
+    Kd, I = K_star * Q_PITCH, I_star * RHO * CHORD ** 4
+    predicted = Kd / (Kd - w * w * I - Z)
+    theta_b = theta0 / abs(predicted)
+    ds = _towed(N=60, cycles=6, pitch_deg=theta_b, torsion_stiffness=Kd, pitch_inertia=I)
+    ratio = float(ds.theta_amplitude) / math.radians(theta_b)
+    assert ratio == pytest.approx(abs(predicted), rel=0.03)   # measured 1.0-2.8 % (K* 1-10)
+    assert float(ds.theta_phase_deg) == pytest.approx(math.degrees(np.angle(predicted)), abs=1.0)
