@@ -242,12 +242,17 @@ def _same(a, b) -> bool:
             and math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0))
 
 
+#: what a run records beside its inputs in case_json (not case fields: derived from them)
+RUN_RECORDS = frozenset({"u0_used"})
+
+
 def _differences(expected: Mapping, found: Mapping) -> list[str]:
     """Inputs that differ between two case identities (``as_dict()``), compared both ways: a key
     on one side only is a difference too, except a later field (LATER_FIELDS: gait, section,
-    acceleration, ...) at its seed default, which ``as_dict`` leaves out by design."""
+    acceleration, ...) at its seed default, which ``as_dict`` leaves out by design, and what
+    the run derived from its inputs (RUN_RECORDS: the starting speed it used)."""
     out = []
-    for k in sorted(set(expected) | set(found), key=str):
+    for k in sorted((set(expected) | set(found)) - RUN_RECORDS, key=str):
         if k in expected and k in found:
             if not _same(found[k], expected[k]):
                 out.append(f"{k}={found[k]!r} (expected {expected[k]!r})")

@@ -282,7 +282,9 @@ def test_case_json_is_compared_both_ways(tmp_path):
         return p
 
     check_case_file(file_with(case.as_dict(), "same.nc"), "x", case)
-    check_case_file(file_with({**case.as_dict(), "heave": 0.0, "acceleration": "none"},
+    # what the run derived (the starting speed it used) is recorded beside the inputs
+    check_case_file(file_with({**case.as_dict(), "u0_used": 0.2}, "run_record.nc"), "x", case)
+    check_case_file(file_with({**case.as_dict(), "heave": 0.0, "pivot": 0.0},
                               "defaults_written.nc"), "x", case)
     d = case.as_dict()
     d.pop("collocation_inset")
