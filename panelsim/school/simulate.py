@@ -32,6 +32,7 @@ import numpy as np
 
 from ..motion.case_gait import case_gait, case_section, is_still
 from ..dynamics.forward import forward_step, forward_step_failure
+from ..dynamics.structure import dynamics_on
 from ..errors import ParameterError, SolverDivergenceError
 from .bodies import Body, cycle_record, member_gait, swimmer_steady, thrust_scale
 from .multibody import BodyState, OverlapError, SchoolSimulation, check_no_overlap
@@ -128,6 +129,11 @@ class SchoolCase:
             raise ParameterError("max_cycles", self.max_cycles, "None or integers in [1, 100000]")
         _check_common_step(bodies)
         for k, b in enumerate(bodies):
+            if dynamics_on(b.case):     # the coupled school step has no body dynamics yet
+                raise ParameterError(f"bodies[{k}].torsion_stiffness / free_heave",
+                                     (b.case.torsion_stiffness, b.case.free_heave),
+                                     "off (None, False) in a school: the body dynamics run for "
+                                     "a lone body only, so far")
             if isinstance(b.case, SwimmerCase) and b.case.u0 == "scaling" and is_still(b.case):
                 raise ParameterError(f"bodies[{k}].u0", b.case.u0, "a speed in m/s for a still "
                                      "self-propelled body (the scaling start needs a motion)")

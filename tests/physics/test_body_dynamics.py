@@ -187,3 +187,10 @@ def test_a_spring_responds_to_the_panel_methods_own_moment(K_star, I_star):
     ratio = float(ds.theta_amplitude) / math.radians(theta_b)
     assert ratio == pytest.approx(abs(predicted), rel=0.03)   # measured 1.0-2.8 % (K* 1-10)
     assert float(ds.theta_phase_deg) == pytest.approx(math.degrees(np.angle(predicted)), abs=1.0)
+
+
+def test_a_school_refuses_body_dynamics_so_far():
+    spring = panelsim.PrescribedCase(N=24, N_step=24, torsion_stiffness=1.0)
+    with pytest.raises(panelsim.ParameterError, match=r"bodies\[0\]\.torsion_stiffness"):
+        panelsim.SchoolCase(bodies=[panelsim.SchoolMember(spring, 0.0, 0.0),
+                                    panelsim.SchoolMember(spring, 3.0, 0.0)])
