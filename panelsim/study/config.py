@@ -27,7 +27,8 @@ from ..params import RANGES, describe_range
 __all__ = ["ConfigError", "SCHEMA_RESOURCE", "load_schema", "validate_schema", "apply_preset",
            "coerce_overrides", "resolve_numeric_strings", "check_ranges", "check_cycles",
            "effective_config", "seed_results_dirs", "check_study_folders", "check_study_blocks",
-           "GENERIC_X", "school_study_config"]
+           "GENERIC_X", "school_study_config", "torsion_spring_study_config",
+           "torsion_spring_case", "torsion_spring_label"]
 
 #: the config schema, package data of panelsim (works from a non-editable install)
 SCHEMA_RESOURCE = ("panelsim", "data/config.schema.yaml")
@@ -422,4 +423,58 @@ def school_study_config(raw: Mapping, schema: Mapping, seed_dirs: Iterable[str] 
             raise ConfigError(f"config key school.{key}: value {s[key]!r} not allowed; allowed: "
                               "a folder of this study's own, not one of the seed study's ("
                               + ", ".join(seed_dirs) + ")")
+    return s
+
+
+def torsion_spring_label(K_star: float) -> str:
+    """The K* of a torsion-spring job as its file names write it (4 significant digits)."""
+    return f"{float(K_star):.4g}"
+
+
+def torsion_spring_case(s: Mapping, K_star: float):
+    """The torsion-spring study's case at stiffness ``K_star`` (``s``: the study's checked block):
+    a foil towed at U, heaving h = heave c sin(2 pi f t) at its pivot, pitched only through a
+    torsional spring there whose base is not pitched (pitch_deg = 0): the pitch is passive,
+    driven by the heave. K = K* rho U^2 c^2, I = I* rho c^4, D = D* rho U c^3 (SI per m span)."""
+    from ..runs.cases import PrescribedCase
+
+    rho, U, c = float(s["rho"]), float(s["U"]), float(s["chord"])
+    return PrescribedCase(k=float(s["k"]), U=U, chord=c, rho=rho, heave=float(s["heave"]),
+                          pitch_deg=0.0, pivot=float(s["pivot"]), section=s["section"],
+                          thickness=float(s["thickness"]), rollup=bool(s["rollup"]),
+                          N=int(s["N"]), N_step=int(s["N_step"]), n_cycles=int(s["n_cycles"]),
+                          torsion_stiffness=float(K_star) * rho * U ** 2 * c ** 2,
+                          pitch_inertia=float(s["I_star"]) * rho * c ** 4,
+                          torsion_damping=float(s["D_star"]) * rho * U * c ** 3)
+
+
+def torsion_spring_study_config(raw: Mapping, schema: Mapping,
+                                seed_dirs: Iterable[str] = ()) -> dict:
+    """The torsion-spring study's block (``raw['torsion_spring']``, with ``raw['study'] ==
+    'torsion_spring'``), checked against its schema (defaults filled), every case built (the
+    ranges of panelsim.params.RANGES), its folders not the seed study's; raise ConfigError with
+    one line naming the key, its value and what is allowed. String values are read as YAML
+    scalars (the command line's ``--config torsion_spring='{N: 24}'``)."""
+    block = _command_line_values(raw.get("torsion_spring"))
+    if not isinstance(block, Mapping):
+        raise ConfigError(f"config key torsion_spring: value {_short(block)} not allowed; allowed: "
+                          "a mapping of the study's settings (see studies/torsion_spring.yaml)")
+    cfg = {"study": raw.get("study"), "torsion_spring": copy.deepcopy(dict(block))}
+    validate_schema(cfg, dict(schema), what="torsion_spring study config")
+    s = cfg["torsion_spring"]
+    seed_dirs = [os.path.normpath(d) for d in seed_dirs]
+    for key in ("results_dir", "figures_dir"):
+        if os.path.normpath(s[key]) in seed_dirs:
+            raise ConfigError(f"config key torsion_spring.{key}: value {s[key]!r} not allowed; "
+                              "allowed: a folder of this study's own, not one of the seed "
+                              "study's (" + ", ".join(seed_dirs) + ")")
+    labels = [torsion_spring_label(K) for K in s["K_star"]]
+    if len(set(labels)) < len(labels):
+        raise ConfigError(f"config key torsion_spring.K_star: value {_short(s['K_star'])} not "
+                          "allowed; allowed: distinct values (to 4 significant digits)")
+    for K_star in s["K_star"]:
+        try:
+            torsion_spring_case(s, K_star)
+        except ParameterError as e:
+            raise ConfigError(f"config key torsion_spring (K_star={K_star}): {e}") from None
     return s
