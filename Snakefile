@@ -12,6 +12,9 @@
 #   snakemake -j2 --configfile studies/school.yaml
 #                                                  the school example study (a `school` block):
 #                                                  its own config, rules and figures only
+#   snakemake -j2 --configfile studies/torsion_spring.yaml
+#                                                  a heaving foil on a leading-edge spring over
+#                                                  K* (`study: torsion_spring`): its own rules
 # profiles/default (beside this file) is Snakemake's default workflow profile, used without being
 # named: rerun-incomplete and keep-going, so re-running the same command after an interruption
 # (Ctrl-C, SIGTERM, SIGKILL) finishes the sweep, re-making only incomplete outputs.
@@ -37,8 +40,28 @@ def seed_folders():
 # a config with a `school` block is the school example study (workflow/rules/school.smk): it
 # has its own schema and rules, and none of the seed study's
 SCHOOL_STUDY = "school" in (workflow.config_settings.overwrite_config or {})
+# `study: torsion_spring` is the torsion-spring example study (workflow/rules/torsion_spring.smk),
+# likewise with its own schema and rules only
+TORSION_SPRING_STUDY = ((workflow.config_settings.overwrite_config or {}).get("study")
+                        == "torsion_spring")
 
-if SCHOOL_STUDY:
+if SCHOOL_STUDY and TORSION_SPRING_STUDY:
+    raise WorkflowError("config: a `school` block and `study: torsion_spring` at once; allowed: "
+                        "one example study per run")
+
+if TORSION_SPRING_STUDY:
+
+    include: "workflow/rules/torsion_spring.smk"
+
+    rule torsion_spring:
+        default_target: True
+        input:
+            torsion_spring_targets(),
+
+    localrules:
+        torsion_spring,
+
+elif SCHOOL_STUDY:
 
     include: "workflow/rules/school.smk"
 
