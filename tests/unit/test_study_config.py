@@ -107,3 +107,32 @@ def test_school_study_config_applies_its_quick_preset():
     s = school_study_config(_school(preset="quick"), SCHOOL_SCHEMA, seed_results_dirs(SEED))
     assert s["N"] == 40 and s["results_dir"] == "results/school_quick" and "quick" not in s
     assert s["thrust_map"]["gaps"] == [1.6, 2.8] and s["tandem"]["A_star"] == 0.5
+
+
+def test_torsion_spring_study_config_and_case():
+    """The torsion-spring study's block: defaults filled, K* in SI (K = K* rho U^2 c^2), the
+    spring's base unpitched; a bad value stops with one line naming the key."""
+    from importlib import resources
+
+    import yaml
+
+    from panelsim.study.config import (ConfigError, torsion_spring_case,
+                                       torsion_spring_study_config)
+
+    schema = yaml.safe_load(resources.files("panelsim").joinpath(
+        "data", "torsion_spring.schema.yaml").read_text())
+    raw = {"study": "torsion_spring",
+           "torsion_spring": {"k": "1", "heave": 0.1, "K_star": [2, "8"], "N": 24, "N_step": 24,
+                              "n_cycles": 1}}
+    s = torsion_spring_study_config(raw, schema, seed_dirs=["results", "figures"])
+    assert s["results_dir"] == "results/torsion_spring" and s["thickness"] == 0.02
+    case = torsion_spring_case(s, 8.0)
+    assert case.torsion_stiffness == pytest.approx(8.0 * 1000.0 * 0.1 ** 2 * 0.07 ** 2)
+    assert case.pitch_deg == 0.0 and case.heave == 0.1 and case.pitch_inertia == 0.0
+    for bad, key in (({"K_star": [0]}, "K_star"), ({"section": "nacaXX"}, "section"),
+                     ({"results_dir": "results"}, "results_dir"), ({"N": 25}, "N")):
+        block = {**raw["torsion_spring"], **bad}
+        with pytest.raises(ConfigError, match=key) as err:
+            torsion_spring_study_config({**raw, "torsion_spring": block}, schema,
+                                        seed_dirs=["results", "figures"])
+        assert "\n" not in str(err.value)

@@ -35,9 +35,8 @@ for ax, (name, label) in zip(axes.flat, panels):
 ax = axes.flat[2]
 Kp = float(ds.eta_peak_K_star)
 ax.axvline(Kp, color="C3", ls="--", lw=0.8)
-ax.annotate(f"runs' peak: K* = {Kp:g}\n" + r"$\eta$" + f" = {float(ds.eta_peak):.3f}",
-            (Kp, float(ds.eta_peak)), textcoords="offset points", xytext=(6, -28), fontsize=8,
-            color="C3")
+ax.text(0.03, 0.04, f"runs' largest: K* = {Kp:g}, " + r"$\eta$" + f" = {float(ds.eta_peak):.3f}",
+        transform=ax.transAxes, fontsize=8, color="C3")
 axes.flat[0].legend(fontsize=8, loc="best")
 # (d) the pitch response: amplitude per heave amplitude, phase lead over the heave
 ax = axes.flat[3]
@@ -48,8 +47,8 @@ ax.grid(alpha=0.3)
 Kr = float(ds.resonance_K_star_theory)
 for a in axes.flat:
     a.axvline(Kr, color="C0", ls="-.", lw=0.6)
-ax.text(Kr, ax.get_ylim()[1] * 0.95, f" resonance (theory)\n K* = {Kr:.3g}", fontsize=8,
-        color="C0", va="top")
+ax.text(0.03, 0.96, f"resonance (theory, dash-dotted): K* = {Kr:.3g}", fontsize=8,
+        color="C0", va="top", transform=ax.transAxes)
 ph = ax.twinx()
 ph.plot(Kc, ds.theta_phase_deg_curve, "--", color="C2")
 ph.plot(K, ds.theta_phase_deg, "s", mfc="none", color="C2")
