@@ -79,7 +79,8 @@ VARIABLES = {
     "theta_amplitude": ("rad", "first-harmonic amplitude of the realised pitch over the last cycle",
                         ""),
     "theta_phase_deg": ("degree", "phase of the realised pitch's first harmonic relative to the "
-                        "drive theta_b (positive: leads)", ""),
+                        "drive: theta_b, or the prescribed heave if theta_b = 0 (positive: "
+                        "leads)", ""),
     "heave_amplitude": ("m", "first-harmonic amplitude of the realised heave over the last cycle",
                         ""),
     "heave_phase_deg": ("degree", "phase of the realised heave's first harmonic relative to the "

@@ -94,11 +94,14 @@ def _extreme(y, sign):
 def dynamics_scalars(body, rec, t0, t1, case, U_ref):
     """Scalars of a run with dynamics over its last cycle [t0, t1]: iterations, first
     harmonics (amplitude and phase of θ and of the heave relative to the drive θ_b), mean
-    powers, and the nondimensional structural numbers (U_ref: the speed they are made with)."""
+    powers, and the nondimensional structural numbers (U_ref: the speed they are made with).
+    The drive is the spring's base, or, when it stands still, the prescribed heave."""
     t = rec["time"]
     drive = first_harmonic(t, rec["theta_base"], t0, t1)
     theta = first_harmonic(t, rec["theta"], t0, t1)
     heave = first_harmonic(t, rec["h"], t0, t1)
+    if abs(drive) < 1e-12 and body.heave is None:
+        drive = heave        # a spring whose base stands still: the prescribed heave drives it
 
     def phase(x):
         return math.degrees(np.angle(x / drive)) if abs(drive) > 0 else math.nan

@@ -194,3 +194,15 @@ def test_a_school_refuses_body_dynamics_so_far():
     with pytest.raises(panelsim.ParameterError, match=r"bodies\[0\]\.torsion_stiffness"):
         panelsim.SchoolCase(bodies=[panelsim.SchoolMember(spring, 0.0, 0.0),
                                     panelsim.SchoolMember(spring, 3.0, 0.0)])
+
+
+@pytest.mark.physics
+def test_passive_pitch_driven_by_heave_reports_its_phase_to_the_heave():
+    # the spring's base stands still (pitch_deg 0): the phase is the pitch's lead on the heave,
+    # Theodorsen's 32.6 deg at K* 2 (docs §5.2 table: 32.3 at N 150)
+    h0 = 0.02
+    theory = section_response(K, 0.0, K_star=2.0, h0=h0)
+    ds = _towed(N=60, cycles=5, heave=h0, pitch_deg=0.0, phase_deg=0.0,
+                torsion_stiffness=2.0 * Q_PITCH)
+    assert float(ds.theta_phase_deg) == pytest.approx(
+        math.degrees(np.angle(theory.theta / theory.h)), abs=4.0)
