@@ -18,8 +18,8 @@ import os
 import sys
 
 from .errors import ParameterError, SolverDivergenceError
-from .params import (CASE_NUMERICS, DYNAMICS_FIELDS, NUMERICS_FIELDS, RANGES, check_can_converge,
-                     check_value, describe)
+from .params import (CASE_NUMERICS, DYNAMICS_FIELDS, NUMERICS_FIELDS, RANGES, VISCOUS_FIELDS,
+                     check_can_converge, check_value, describe)
 from .runs.cases import PrescribedCase, SwimmerCase
 
 EXIT_OK, EXIT_BAD_PARAMETER, EXIT_FAILED = 0, 2, 3
@@ -138,6 +138,25 @@ def _dynamics_kwargs(a):
     return {name: getattr(a, name) for name in DYNAMICS_FIELDS}
 
 
+VISCOUS_HELP = ("Friction drag (issue 23 §1; panelsim.runs.friction), off by default: "
+                "--viscous-drag marches the quasi-steady boundary layer (Thwaites, Michel, Head) "
+                "at every step and adds its skin friction to the thrust, lift and power "
+                "(friction_drag, C_f, transition_* and separation_* in the output); a swimmer's "
+                "drag law still acts on the virtual body.")
+
+
+def _add_viscous(p, case_cls):
+    """The friction-drag flags (params.VISCOUS_FIELDS)."""
+    _add(p, case_cls, "viscosity", help="kinematic viscosity nu, m^2/s (with --viscous-drag)")
+    p.add_argument("--viscous-drag", action="store_true", dest="viscous_drag",
+                   help="add the boundary layer's skin-friction force (default: inviscid, the "
+                        "seed's)")
+
+
+def _viscous_kwargs(a):
+    return {name: getattr(a, name) for name in VISCOUS_FIELDS}
+
+
 def _amplitude_kwargs(a):
     """The case's amplitude fields from the flags (see GAIT_HELP); --A-star may be omitted when
     --pitch-deg, --heave or --gait-file says what the motion is."""
@@ -162,7 +181,7 @@ def build_parser():
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("prescribed", help="foil towed at constant speed (any gait and section)",
-                       epilog=GAIT_HELP + " " + DYNAMICS_HELP)
+                       epilog=GAIT_HELP + " " + DYNAMICS_HELP + " " + VISCOUS_HELP)
     p.add_argument("--A-star", type=_typed("A_star", "float"), default=None, dest="A_star",
                    help=f"peak-to-peak TE amplitude / chord; allowed {describe('A_star')} "
                         "(required unless --pitch-deg, --heave or --gait-file is given)")
@@ -172,6 +191,7 @@ def build_parser():
     _add(p, PrescribedCase, "n_cycles", "--cycles")
     _add_gait(p, PrescribedCase)
     _add_dynamics(p, PrescribedCase)
+    _add_viscous(p, PrescribedCase)
     p.add_argument("--progress", action="store_true")
     _add_numerics(p, PrescribedCase)
 
@@ -188,7 +208,7 @@ def build_parser():
     p.add_argument("-o", "--output", required=True)
 
     p = sub.add_parser("run", help="self-propelled swimmer to steady state (one case)",
-                       epilog=GAIT_HELP + " " + DYNAMICS_HELP)
+                       epilog=GAIT_HELP + " " + DYNAMICS_HELP + " " + VISCOUS_HELP)
     _add(p, SwimmerCase, "Li", required=True)
     p.add_argument("--A-star", type=_typed("A_star", "float"), default=None, dest="A_star",
                    help=f"peak-to-peak TE amplitude / chord; allowed {describe('A_star')} "
@@ -201,6 +221,7 @@ def build_parser():
         _add(p, SwimmerCase, name)
     _add_gait(p, SwimmerCase)
     _add_dynamics(p, SwimmerCase)
+    _add_viscous(p, SwimmerCase)
     p.add_argument("--snapshots", default=None,
                    help="wake snapshots in one extra cycle after steady state: an integer N "
                         "(N evenly spaced, t/T_cycle = k/N) or comma-separated fractions "
@@ -259,7 +280,7 @@ def main(argv=None):
 
             case = PrescribedCase(k=args.k, U=args.U, DC=args.DC, n_cycles=args.n_cycles,
                                   **_amplitude_kwargs(args), **_numerics_kwargs(args),
-                                  **_dynamics_kwargs(args))
+                                  **_dynamics_kwargs(args), **_viscous_kwargs(args))
             ds = simulate_prescribed(case, progress=args.progress)
         elif args.command == "steady":
             from .runs.prescribed import steady_solve
@@ -288,7 +309,8 @@ def main(argv=None):
                                min_cycles=args.min_cycles, steady_cycles=args.steady_cycles,
                                tolerance=args.tolerance, m_star=args.m_star, S_wp=args.S_wp,
                                acceleration=args.acceleration,
-                               **_numerics_kwargs(args), **_dynamics_kwargs(args))
+                               **_numerics_kwargs(args), **_dynamics_kwargs(args),
+                               **_viscous_kwargs(args))
             check_can_converge(case)           # "run" is to steady state
             snaps = _parse_snapshots(args.snapshots)
             ds = simulate(case, progress=args.progress, snapshot_cycle_fractions=snaps)

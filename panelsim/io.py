@@ -92,15 +92,42 @@ VARIABLES = {
     "heave_mass_star": ("1", "heave mass m* = m / (rho c^2)", ""),
     "heave_stiffness_star": ("1", "heave stiffness K_h* = K_h / (rho U^2), U = U_dynamics", ""),
     "heave_damping_star": ("1", "heave damping D_h* = D_h / (rho U c), U = U_dynamics", ""),
+    # friction drag, opt-in (viscous_drag; panelsim.runs.friction; issue 23 §1)
+    "friction_drag": ("N m-1", "skin-friction drag of the quasi-steady boundary layer, positive "
+                      "opposing the swimming (towing) direction, per span; included in thrust",
+                      ""),
+    "power_friction": ("W m-1", "power of the wall shear on the heave + pitch motion, "
+                       "-sum F_j . v_j, per span; included in power", ""),
+    "transition_upper": ("1", "transition x/c on the upper side (NaN: none; a laminar "
+                         "separation bubble counts as transition)", "Michel 1951"),
+    "separation_upper": ("1", "turbulent (or laminar, untransitioned) separation x/c on the "
+                         "upper side (NaN: attached to the trailing edge)", "Head 1958"),
+    "transition_lower": ("1", "transition x/c on the lower side (NaN: none; a laminar "
+                         "separation bubble counts as transition)", "Michel 1951"),
+    "separation_lower": ("1", "turbulent (or laminar, untransitioned) separation x/c on the "
+                         "lower side (NaN: attached to the trailing edge)", "Head 1958"),
+    "friction_drag_mean": ("N m-1", "mean skin-friction drag over the averaging window", ""),
+    "power_friction_mean": ("W m-1", "mean wall-shear power over the averaging window", ""),
+    "C_f": ("1", "friction drag coefficient mean(friction_drag) / (rho U^2 c / 2), U the towing "
+            "speed or the mean swimming speed", ""),
+    "snapshot_cf": ("1", "local skin-friction coefficient tau / (rho u_e^2 / 2) at a snapshot, "
+                    "signed along the panel tangent (0 where separated)", ""),
+    "snapshot_tau": ("Pa", "wall shear stress at a snapshot, signed along the panel tangent "
+                     "(TE -> lower -> LE -> upper)", ""),
+    "viscosity": ("m2 s-1", "kinematic viscosity nu (used with viscous_drag)", ""),
+    "viscous_drag": ("1", "1: the skin friction of the boundary layer is added (0: inviscid, "
+                     "the seed's)", ""),
     "snapshot_h": ("m", "heave of the pivot at a wake snapshot", ""),
     "snapshot_h_dot": ("m s-1", "heave rate of the pivot at a wake snapshot", ""),
     "U": ("m s-1", "swimming speed, positive in the swimming direction", ""),
     "x_le": ("m", "leading-edge position (inertial frame; the body swims toward -x)", ""),
-    "thrust": ("N m-1", "thrust: streamwise pressure force in the swimming direction, per span",
-               "Forces"),
+    "thrust": ("N m-1", "thrust: streamwise pressure force (minus the friction drag with "
+               "viscous_drag) in the swimming direction, per span", "Forces"),
     "drag": ("N m-1", "drag of the virtual body, per span", "eq:draglaw"),
-    "lift": ("N m-1", "lateral (z) pressure force, per span", "Forces"),
-    "power": ("W m-1", "power into the fluid P = -sum F_j . v_j, per span", "eff_cot"),
+    "lift": ("N m-1", "lateral (z) pressure force (plus the skin friction's with viscous_drag), "
+             "per span", "Forces"),
+    "power": ("W m-1", "power into the fluid P = -sum F_j . v_j (pressure, plus the wall shear "
+              "with viscous_drag), per span", "eff_cot"),
     "circulation_bound": ("m2 s-1", "bound circulation mu_top,TE - mu_bottom,TE (CCW positive)",
                           "Kutta condition"),
     "circulation_wake": ("m2 s-1", "total circulation of the wake incl. the TE-panel tip vortex",

@@ -78,6 +78,9 @@ RANGES = {
     "heave_damping": (0.0, 1e12, True, True, "heave damper D_h, N s/m per m"),
     "coupling_tolerance": (0.0, 1e-3, False, True,
                            "strong-coupling residual / the loads' scale rho U^2 c^2 (or c)"),
+    # friction drag (issue 23 §1; panelsim.runs.friction): water 1.0e-6, air 1.5e-5, glycerol
+    # 1.1e-3 m^2/s; up to 1 m^2/s (Re = U c / nu far below any attached boundary layer's)
+    "viscosity": (0.0, 1.0, False, True, "kinematic viscosity nu, m^2/s"),
 }
 
 #: ranges of the optional reals (None allowed: "not given"), same layout as RANGES
@@ -356,12 +359,24 @@ class _DynamicsFields:
     coupling_tolerance: float = 1e-10       # strong coupling: residual / the loads' scale
 
 
+@dataclass(frozen=True)
+class _ViscousFields:
+    """Friction drag, off by default (issue 23 §1; :mod:`panelsim.runs.friction`): with
+    ``viscous_drag`` the body's quasi-steady boundary layer (Thwaites, Michel, Head) is marched
+    at every step and its skin-friction force added to the body's force and power."""
+
+    viscosity: float = 1.0e-6               # kinematic viscosity nu, m^2/s (water)
+    viscous_drag: bool = False              # add the skin-friction force (off: the seed's)
+
+
 #: the gait and section fields and their seed defaults
 GAIT_FIELDS = {f.name: f.default for f in dataclasses.fields(_GaitFields)}
 #: the body-dynamics fields and their defaults (off)
 DYNAMICS_FIELDS = {f.name: f.default for f in dataclasses.fields(_DynamicsFields)}
+#: the friction-drag fields and their defaults (off)
+VISCOUS_FIELDS = {f.name: f.default for f in dataclasses.fields(_ViscousFields)}
 #: fields added after the seed study ran, left out of a case's identity at these defaults
-LATER_FIELDS = {**GAIT_FIELDS, **DYNAMICS_FIELDS, **{k: PLAIN_NUMERICS[k] for k in ("acceleration",
+LATER_FIELDS = {**GAIT_FIELDS, **DYNAMICS_FIELDS, **VISCOUS_FIELDS, **{k: PLAIN_NUMERICS[k] for k in ("acceleration",
                                                                    "merge_spacing",
                                                                    "tree_near_cutoff")}}
 

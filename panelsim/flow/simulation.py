@@ -41,6 +41,10 @@ class StepOutput:
     # wake's; docs/method.md §7, The rollup)
     rollup_mu: np.ndarray | None = None
     rollup_sigma: np.ndarray | None = None
+    # the surface velocity of the solve (bem.surface_velocity, inertial, m/s) at the panels: the
+    # boundary layer's edge velocity (panelsim.runs.friction); None where a caller did not set it
+    ubx: np.ndarray | None = None
+    ubz: np.ndarray | None = None
 
     def singularities(self) -> BodySingularities:
         """The body's sources, doublets and TE panel, for the induced velocity."""
@@ -100,7 +104,8 @@ class Simulation:
         p = body_pressure(self.rho, dmu_dt, pose.vx, pose.vz, ubx, ubz)
         loads = pressure_loads(p, body.section.length, pose.nx, pose.nz, pose.vpx, pose.vpz)
         out = StepOutput(loads=loads, mu=mu, mu_te=mu_te, pose=pose, sigma=sigma, tip_x=tip_x,
-                         tip_z=tip_z, pressure=p, moment=pitching_moment(pose, p, body.section.length))
+                         tip_z=tip_z, pressure=p, moment=pitching_moment(pose, p, body.section.length),
+                         ubx=ubx, ubz=ubz)
         if commit:
             self.accept(out)
         return out

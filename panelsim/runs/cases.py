@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from ..errors import ParameterError
 from ..motion.case_gait import case_gait, is_seed_gait
 from ..params import (PLAIN_NUMERICS, STUDY_NUMERICS, _CaseNumerics, _DynamicsFields, _GaitFields,
+                      _ViscousFields,
                       check_fields,
                       check_range, check_steps_per_cycle, describe_range)
 
@@ -46,8 +47,17 @@ def _check_dynamics(case):
                              f"towed foil: {describe_range('heave_mass')}")
 
 
+def _check_viscous(case):
+    """Friction drag runs for a body without dynamics of its own, so far: the skin friction's
+    moment and lateral force are not in the strongly coupled step (panelsim.runs.friction)."""
+    if case.viscous_drag and (case.torsion_stiffness is not None or case.free_heave):
+        raise ParameterError("viscous_drag", True, "False with body dynamics (torsion_stiffness "
+                             "or free_heave): friction drag runs for a body moving with its "
+                             "gait only, so far")
+
+
 @dataclass(frozen=True)
-class PrescribedCase(_DynamicsFields, _GaitFields, _CaseNumerics):
+class PrescribedCase(_ViscousFields, _DynamicsFields, _GaitFields, _CaseNumerics):
     """A foil towed at constant speed U, pitching about its leading edge (the seed's gait) or
     moving with any gait and section of the gait fields (docs/method.md §3;
     :mod:`panelsim.motion.case_gait` says how A_star, heave, pitch_deg and gait_file combine).
@@ -82,6 +92,7 @@ class PrescribedCase(_DynamicsFields, _GaitFields, _CaseNumerics):
         check_steps_per_cycle(self)
         _check_gait(self)
         _check_dynamics(self)
+        _check_viscous(self)
 
     @property
     def f(self) -> float:
@@ -89,7 +100,7 @@ class PrescribedCase(_DynamicsFields, _GaitFields, _CaseNumerics):
 
 
 @dataclass(frozen=True)
-class SwimmerCase(_DynamicsFields, _GaitFields, _CaseNumerics):
+class SwimmerCase(_ViscousFields, _DynamicsFields, _GaitFields, _CaseNumerics):
     """The seed's self-propelled swimmer: virtual body with drag law + pitching teardrop, or
     any gait and section of the gait fields (docs/method.md §3; see :mod:`panelsim.motion.case_gait`)."""
 
@@ -118,6 +129,7 @@ class SwimmerCase(_DynamicsFields, _GaitFields, _CaseNumerics):
         check_steps_per_cycle(self)
         _check_gait(self)
         _check_dynamics(self)
+        _check_viscous(self)
 
     @property
     def C_D(self) -> float:

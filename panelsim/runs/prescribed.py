@@ -20,6 +20,7 @@ from ..flow.simulation import Simulation
 from .passive import DYNAMICS_SERIES, dynamics_scalars, realised_a_star, step_records
 from .swimmer import gait_scalars
 from ..dynamics.structure import coupled_step, passive_body
+from .friction import FRICTION_SERIES, friction_coefficient, step_friction
 
 STEADY_WAKE_LENGTH = 1.0e5  # chords: the starting vortex this far away changes C_l by ~1e-5
 
@@ -47,6 +48,9 @@ def simulate_prescribed(case: PrescribedCase, progress=False):
     body = passive_body(case, dt, pivot)      # None: every motion prescribed (the default)
     if body is not None:
         rec.update({k: np.empty(n_steps) for k in DYNAMICS_SERIES})
+    viscous = case.viscous_drag            # False: the boundary layer is never marched
+    if viscous:
+        rec.update({k: np.empty(n_steps) for k in FRICTION_SERIES})
     for n in range(n_steps):
         t = n * dt
         x_le = -U * t
@@ -68,6 +72,13 @@ def simulate_prescribed(case: PrescribedCase, progress=False):
         rec["thrust"][n] = -out.loads.fx          # streamwise pressure force, swimming direction
         rec["lift"][n] = out.loads.fz
         rec["power"][n] = out.loads.power
+        if viscous:                               # + the skin friction (panelsim.runs.friction)
+            fr = step_friction(out, section.length, case.viscosity, case.rho)
+            rec["thrust"][n] = -(out.loads.fx + fr.fx)
+            rec["lift"][n] = out.loads.fz + fr.fz
+            rec["power"][n] = out.loads.power + fr.power
+            for k, v in fr.records.items():
+                rec[k][n] = v
         rec["circulation_bound"][n] = out.mu_te
         rec["circulation_wake"][n] = sim.wake.total_circulation() + sim.wake.tip_circulation(out.mu_te)
         sim.advance_wake()
@@ -91,6 +102,11 @@ def simulate_prescribed(case: PrescribedCase, progress=False):
                "thrust_mean": tm, "power_mean": pm,
                "lift_mean": window_mean(rec["time"], rec["lift"], t0, t1),
                **gait_scalars(rec, t0, t1, case.rho, case.chord, U, A_actual), **extra}
+    if viscous:
+        fd = window_mean(rec["time"], rec["friction_drag"], t0, t1)
+        scalars.update(friction_drag_mean=fd,
+                       power_friction_mean=window_mean(rec["time"], rec["power_friction"], t0, t1),
+                       C_f=friction_coefficient(fd, case.rho, U, case.chord))
     ds = build_dataset("prescribed", case.as_dict(), {"time": rec}, scalars,
                        wall_time=time.perf_counter() - wall0, f=case.f)
     if body is not None:

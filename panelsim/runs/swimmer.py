@@ -31,6 +31,7 @@ from ..params import require
 from .cases import SwimmerCase
 from ..flow.simulation import Simulation
 from .steady_state import finish_record, speed_policy
+from .friction import FRICTION_SERIES, friction_coefficient, step_friction
 
 log = logging.getLogger("panelsim")
 
@@ -90,6 +91,10 @@ class Snapshot:
     tip_z: float
     h: float = 0.0       # heave of the pivot, m (docs/method.md §3)
     h_dot: float = 0.0   # its rate, m/s
+    # with viscous_drag: (N,) the skin friction, local c_f = tau / (rho u_e^2 / 2) and tau (Pa),
+    # signed along the panel tangent (panelsim.runs.friction); None without
+    cf: np.ndarray | None = None
+    tau: np.ndarray | None = None
 
 
 def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
@@ -127,7 +132,9 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
     accel = speed_policy(case, m, T_cycle)   # speed restarts (panelsim.runs.steady_state)
     steps_per_cycle = T_cycle / dt
     body = passive_body(case, dt, pivot, body_mass=m)   # None: the gait's pitch and heave
-    names = SERIES_NAMES + (DYNAMICS_SERIES if body is not None else ())
+    viscous = case.viscous_drag     # False: the boundary layer is never marched (the seed's)
+    names = (SERIES_NAMES + (DYNAMICS_SERIES if body is not None else ())
+             + (FRICTION_SERIES if viscous else ()))
     series = TimeSeries(names, int(steps_per_cycle * min(case.max_cycles, 50)) + 16)
     snapshots = []
     pending_snaps = []     # absolute times, filled once the final cycle is known
@@ -154,10 +161,15 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
             out, mo = coupled_step(sim, body, x_le, U, mo, pivot)
             own = step_records(body, mo, out)
         th, thd = mo.theta, mo.theta_dot
-        thrust = -out.loads.fx
+        thrust, power, lift = -out.loads.fx, out.loads.power, out.loads.fz
+        fr = None
+        if viscous:   # the propulsor's skin friction, beside the body's drag law (.friction)
+            fr = step_friction(out, section.length, case.viscosity, case.rho)
+            thrust, power, lift = thrust - fr.fx, power + fr.power, lift + fr.fz
+            own = {**own, **fr.records}
         drag = drag_law(case.rho, case.C_D, S_w, U)
         series.append(time=t, theta=float(th), U=U, x_le=x_le, thrust=thrust, drag=drag,
-                      power=out.loads.power, lift=out.loads.fz, h=float(mo.h),
+                      power=power, lift=lift, h=float(mo.h),
                       moment=out.moment, power_heave=-out.loads.fz * float(mo.h_dot),
                       power_pitch=-out.moment * float(thd), **own)
         while pending_snaps and t >= pending_snaps[0] - 0.5 * dt:
@@ -168,7 +180,8 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
                 wake_x=w.x[: w.n].copy(), wake_z=w.z[: w.n].copy(),
                 wake_gamma=w.gamma[: w.n].copy(), mu=out.mu.copy(), sigma=out.sigma.copy(),
                 mu_te=out.mu_te, tip_x=out.tip_x, tip_z=out.tip_z, h=float(mo.h),
-                h_dot=float(mo.h_dot)))
+                h_dot=float(mo.h_dot), cf=None if fr is None else fr.cf.copy(),
+                tau=None if fr is None else fr.tau.copy()))
         if stop_time is not None and t >= stop_time - 0.5 * dt:
             break
         # loose coupling (Borazjani et al. 2009 as in the seed; panelsim.dynamics.forward)
@@ -245,6 +258,11 @@ def _swimmer_dataset(case, rec, cycles, converged, u0, m, wall_time, snapshots, 
         "thrust_mean": last["thrust"], "power_mean": last["power"], "drag_mean": last["drag"],
         "lift_mean": last["lift"], **gait_means, **(extra or {}),
     }
+    if "friction_drag" in rec:    # viscous drag (panelsim.runs.friction), over the same window
+        fm = cycle_means(rec, t1 - len(window) * T_cycle, t1, ("friction_drag", "power_friction"))
+        scalars.update(friction_drag_mean=fm["friction_drag"],
+                       power_friction_mean=fm["power_friction"],
+                       C_f=friction_coefficient(fm["friction_drag"], case.rho, Um, case.chord))
     inputs = case.as_dict()
     inputs["u0_used"] = u0
     series = {"time": rec,
@@ -300,4 +318,8 @@ def add_snapshots(ds, snapshots):
         snapshot_tip_z=("snapshot", col("tip_z")), snapshot_U=("snapshot", col("U")),
         snapshot_theta_dot=("snapshot", col("theta_dot")), snapshot_h=("snapshot", col("h")),
         snapshot_h_dot=("snapshot", col("h_dot")))
+    if all(s.cf is not None for s in snapshots):     # viscous drag: the skin friction
+        ds = ds.assign(snapshot_cf=(("snapshot", "panel"), np.stack([s.cf for s in snapshots])),
+                       snapshot_tau=(("snapshot", "panel"),
+                                     np.stack([s.tau for s in snapshots])))
     return annotate(ds)
