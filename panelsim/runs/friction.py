@@ -48,6 +48,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import BoundaryLayerError
 from ..flow.boundary_layer import body_boundary_layer, relative_tangential_velocity
 
 #: per-step records of a run with friction drag (io.VARIABLES says what each is)
@@ -73,14 +74,19 @@ def _xc(value):
     return np.nan if value is None else float(value)
 
 
-def step_friction(out, length, nu, rho) -> StepFriction:
+def step_friction(out, length, nu, rho, when="") -> StepFriction:
     """March the quasi-steady boundary layer of one step's solution ``out`` (a StepOutput with
     its surface velocity) and integrate the wall shear (see the module docstring).
 
-    ``length``: (N,) panel lengths. Raises BoundaryLayerError when it cannot be marched."""
+    ``length``: (N,) panel lengths; ``when``: the step, for the message. Raises
+    BoundaryLayerError (CLI exit 3, one line) when it cannot be marched, e.g. no stagnation
+    point: at large heave or pitch rates the relative flow can pass the whole surface one way."""
     pose = out.pose
     ut = relative_tangential_velocity(pose, out.ubx, out.ubz)
-    bl = body_boundary_layer(pose.x, pose.z, ut, nu, rho=rho)
+    try:
+        bl = body_boundary_layer(pose.x, pose.z, ut, nu, rho=rho)
+    except BoundaryLayerError as exc:
+        raise BoundaryLayerError(f"{exc} {when}".strip()) from None
     fjx, fjz = bl.tau * length * pose.tx, bl.tau * length * pose.tz
     power = float(-(fjx * pose.vpx + fjz * pose.vpz).sum())
     records = {"friction_drag": bl.fx, "power_friction": power,

@@ -73,7 +73,8 @@ def simulate_prescribed(case: PrescribedCase, progress=False):
         rec["lift"][n] = out.loads.fz
         rec["power"][n] = out.loads.power
         if viscous:                               # + the skin friction (panelsim.runs.friction)
-            fr = step_friction(out, section.length, case.viscosity, case.rho)
+            fr = step_friction(out, section.length, case.viscosity, case.rho,
+                               f"at t={t:.4f} s (step {n})")
             rec["thrust"][n] = -(out.loads.fx + fr.fx)
             rec["lift"][n] = out.loads.fz + fr.fz
             rec["power"][n] = out.loads.power + fr.power

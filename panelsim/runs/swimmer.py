@@ -164,7 +164,8 @@ def simulate(case: SwimmerCase, progress=False, snapshot_cycle_fractions=None):
         thrust, power, lift = -out.loads.fx, out.loads.power, out.loads.fz
         fr = None
         if viscous:   # the propulsor's skin friction, beside the body's drag law (.friction)
-            fr = step_friction(out, section.length, case.viscosity, case.rho)
+            fr = step_friction(out, section.length, case.viscosity, case.rho,
+                               f"at t={t:.4f} s (step {n})")
             thrust, power, lift = thrust - fr.fx, power + fr.power, lift + fr.fz
             own = {**own, **fr.records}
         drag = drag_law(case.rho, case.C_D, S_w, U)
