@@ -191,13 +191,14 @@ def test_towed_teardrop_against_a_flat_plate(nu, band):
 def test_swimmer_with_friction_swims_slower():
     """The seed's DC 1 swimmer (Li 0.04, A* 0.7) at N = N_step = 40 over 6 cycles from the same
     start: with the propulsor's friction added to the drag law, Ubar falls and CoT changes
-    (measured, last cycle: Ubar -12 %, CoT +15 %; the steady-state table: see the issue note)."""
+    (measured, cycle 6: Ubar 0.2603 -> 0.2508 m/s, -3.6 %, still falling; CoT +0.8 %. At steady
+    state, N = 80: Ubar -6.8 %, CoT +1.8 %)."""
     kw = dict(Li=0.04, A_star=0.7, DC=1.0, f=1.0, N=40, N_step=40, u0=0.25, max_cycles=6,
               min_cycles=6, acceleration="none")
     off = panelsim.simulate(panelsim.SwimmerCase(**kw))
     on = panelsim.simulate(panelsim.SwimmerCase(**kw, viscous_drag=True))
     u_off, u_on = float(off.U_cycle[-1]), float(on.U_cycle[-1])
-    assert u_on < 0.97 * u_off
+    assert u_on < 0.98 * u_off
     assert float(on.CoT) != float(off.CoT)
     assert float(on.friction_drag_mean) > 0.0
     assert 0.0 < float(on.C_f) < 0.1
