@@ -43,7 +43,8 @@ VARIABLES = {
               "positive", "eq:signal"),
     "h": ("m", "heave of the pivot, positive up (z)", ""),
     "moment": ("N m m-1", "pressure moment about the pivot, nose up positive, per span", ""),
-    "power_heave": ("W m-1", "heave power P_h = -F_z dh/dt, per span (P = P_h + P_theta)", ""),
+    "power_heave": ("W m-1", "heave power P_h = -F_z dh/dt (pressure), per span (P = P_h + "
+                    "P_theta, + power_friction with viscous_drag)", ""),
     "power_pitch": ("W m-1", "pitch power P_theta = -M dtheta/dt, per span", ""),
     "moment_mean": ("N m m-1", "mean pitching moment about the pivot over the averaging window",
                     ""),
