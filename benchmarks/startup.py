@@ -69,7 +69,7 @@ def main(argv=None):
          [py, "-m", "panelsim", "prescribed", "--k", "1", "--A-star", "0.5", "--N", "24",
           "--N-step", "24", "--cycles", "1", "-o", out]),
         ("tiny run case (process)",
-         [py, "-m", "panelsim", "run", "--Li", "0.4", "--A-star", "0.7", "--DC", "1", "--N", "24",
+         [py, "-m", "panelsim", "run", "--Li", "0.4", "--A-star", "0.7", "--DC", "1", "--f", "1", "--N", "24",
           "--N-step", "24", "--max-cycles", "3", "--min-cycles", "2", "--steady-cycles", "2",
           "-o", out]),
     ]
